@@ -1,0 +1,84 @@
+// Meshes: box, the seed's weir channel, gmsh files; boundary ids with names from the prm.
+#pragma once
+
+#include <deal.II/base/types.h>
+
+#include <vofdem/core/parameters.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace dealii
+{
+  namespace parallel
+  {
+    namespace distributed
+    {
+      template <int dim, int spacedim>
+      class Triangulation;
+    }
+  } // namespace parallel
+} // namespace dealii
+
+namespace vofdem
+{
+  /** The names of the boundary ids of the scene's mesh. */
+  struct BoundaryInfo
+  {
+    std::map<dealii::types::boundary_id, std::string> names;
+
+    /** The id of a boundary by its name; InputError naming `parameter` if unknown. */
+    dealii::types::boundary_id
+    id(const std::string &name, const std::string &parameter) const;
+
+    std::vector<std::string>
+    all_names() const;
+  };
+
+  /** `subsection Mesh`. */
+  struct MeshParameters
+  {
+    std::string  type               = "box";
+    unsigned int initial_refinement = 0;
+    std::string  boundary_names;
+
+    // box
+    std::vector<double>       lower{0, 0, 0};
+    std::vector<double>       upper{1, 1, 1};
+    std::vector<unsigned int> subdivisions{1, 1, 1};
+
+    // weir (seed Tables 2 and 3)
+    double inlet_length     = 0.5;
+    double outlet_length    = 1.0;
+    double weir_height      = 0.095;
+    double channel_height   = 0.342;
+    double width            = 0.04;
+    double coarse_cell_size = 0.095;
+
+    // gmsh
+    std::string file_name;
+
+    static void
+    declare_parameters(ParameterHandler &prm);
+
+    /** Parse and check everything that can be checked before the mesh exists. */
+    void
+    parse_parameters(ParameterHandler &prm, const unsigned int dim);
+
+    /** Default names of the generator, then the overrides of `Boundary names`. */
+    BoundaryInfo
+    boundary_info(const unsigned int dim) const;
+  };
+
+  /**
+   * Create the coarse mesh (no global refinement yet) with boundary ids and
+   * manifolds. Every boundary id of the mesh must have a name in `info` and
+   * every named id must be in the mesh, else InputError.
+   */
+  template <int dim>
+  void
+  create_coarse_mesh(dealii::parallel::distributed::Triangulation<dim, dim> &tria,
+                     const MeshParameters &                                 parameters,
+                     const BoundaryInfo &                                   info);
+} // namespace vofdem

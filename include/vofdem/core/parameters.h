@@ -1,0 +1,88 @@
+// The scene's parameters owned by core: simulation control, output, checkpoints, and helpers.
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+
+#include <string>
+#include <vector>
+
+namespace vofdem
+{
+  using dealii::ParameterHandler;
+
+  /** `subsection Simulation control`. */
+  struct SimulationControlParameters
+  {
+    enum class Method
+    {
+      transient,
+      steady
+    };
+    Method       method           = Method::transient;
+    double       time_step        = 1e-3;
+    double       end_time         = 1.;
+    unsigned int maximum_steps    = 0;
+    unsigned int random_seed      = 12345;
+    unsigned int progress_every   = 0;
+
+    static void
+    declare_parameters(ParameterHandler &prm);
+    void
+    parse_parameters(ParameterHandler &prm);
+  };
+
+  /** `subsection Output`. */
+  struct OutputParameters
+  {
+    std::string  directory       = "output";
+    bool         overwrite       = false;
+    std::string  format          = "vtu";
+    unsigned int frequency       = 1;
+    bool         write_fields    = true;
+    bool         write_particles = true;
+
+    static void
+    declare_parameters(ParameterHandler &prm);
+    void
+    parse_parameters(ParameterHandler &prm);
+  };
+
+  /** `subsection Checkpoint`. */
+  struct CheckpointParameters
+  {
+    unsigned int frequency      = 0;
+    double       wall_minutes   = 0;
+    bool         at_end         = true;
+    bool         resume         = false;
+
+    static void
+    declare_parameters(ParameterHandler &prm);
+    void
+    parse_parameters(ParameterHandler &prm);
+  };
+
+  /**
+   * Read a comma-separated list of `dim` numbers from entry `entry` of the
+   * current subsection; `where` names the subsection path for the message.
+   */
+  template <int dim>
+  dealii::Point<dim>
+  get_point(ParameterHandler &prm, const std::string &entry, const std::string &where);
+
+  /** prm.get_double(entry), which must be > 0; `where` names the subsection path. */
+  double
+  get_positive(ParameterHandler &prm, const std::string &entry, const std::string &where);
+
+  /** Read a comma-separated list of numbers of any length. */
+  std::vector<double>
+  get_double_list(ParameterHandler &prm, const std::string &entry);
+
+  /** Split "a, b; c" at `separator` and trim white space; empty items are dropped. */
+  std::vector<std::string>
+  split_and_trim(const std::string &text, const char separator);
+
+  /** Leading and trailing white space removed. */
+  std::string
+  trim(const std::string &text);
+} // namespace vofdem

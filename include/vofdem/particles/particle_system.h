@@ -1,0 +1,187 @@
+// The grains: a deal.II ParticleHandler with named slots, insertion, motion, and loss accounting.
+#pragma once
+
+#include <deal.II/base/bounding_box.h>
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <deal.II/particles/particle_handler.h>
+
+#include <vofdem/core/physics.h>
+#include <vofdem/core/pvd_record.h>
+#include <vofdem/particles/property_layout.h>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <vector>
+
+namespace vofdem
+{
+  /** What happens to a particle at a boundary (the per-boundary `Particles` entry). */
+  enum class ParticleBoundary
+  {
+    unset,
+    wall,
+    symmetry,
+    outflow
+  };
+
+  /**
+   * Owns the Particles::ParticleHandler of the simulation. Every step the
+   * global particle count is accounted for: particles leave only through
+   * `outflow` boundaries and are counted in `particles_removed`; a particle
+   * that crosses a wall is an error, and one that deal.II loses inside the
+   * domain (9.4.1 can drop particles sitting on vertices, or ones that moved
+   * past the ghost layer) is found again and re-inserted, or the run stops.
+   */
+  template <int dim>
+  class ParticleSystem : public Physics<dim>
+  {
+  public:
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+
+    /** The per-boundary entry, declared in each `Boundary conditions` subsection. */
+    static void
+    declare_boundary_parameters(dealii::ParameterHandler &prm);
+
+    /** Is `Enabled` set in `subsection Particles`? */
+    static bool
+    enabled(dealii::ParameterHandler &prm);
+
+    ParticleSystem(const SimulationContext<dim> &context);
+
+    void
+    parse_parameters(dealii::ParameterHandler &prm);
+
+    /** Modules add their slots here before initialize(). */
+    PropertyLayout &
+    layout()
+    {
+      return property_layout;
+    }
+
+    /** Fix the layout and attach the handler to the triangulation. */
+    void
+    initialize();
+
+    /** Insert the particles of `subsection Insertion`. */
+    void
+    insert_initial_particles();
+
+    std::string
+    name() const override
+    {
+      return "particles";
+    }
+
+    double
+    maximum_time_step() const override;
+
+    void
+    advance() override;
+
+    void
+    prepare_for_mesh_change() override;
+
+    void
+    finish_mesh_change() override;
+
+    void
+    prepare_for_serialization() override;
+
+    void
+    deserialize() override;
+
+    std::string
+    save_state() const override;
+
+    void
+    load_state(const std::string &state) override;
+
+    void
+    add_statistics(Statistics &statistics) override;
+
+    void
+    write_output(const unsigned int index) override;
+
+    /** Cell weight for load balancing: `base + per_particle * n` (step-68). */
+    unsigned int
+    n_particles_in_cell_or_children(
+      const typename dealii::Triangulation<dim>::cell_iterator &cell,
+      const typename dealii::Triangulation<dim>::CellStatus     status) const;
+
+    dealii::Particles::ParticleHandler<dim> &
+    handler()
+    {
+      return particle_handler;
+    }
+
+    const dealii::Particles::ParticleHandler<dim> &
+    handler() const
+    {
+      return particle_handler;
+    }
+
+    /**
+     * Sort the particles into cells after they moved, re-insert particles
+     * that deal.II lost inside the domain, and check the global count.
+     * `what` says in the error message what moved them.
+     */
+    void
+    sort_and_account(const std::string &what);
+
+  private:
+    void
+    on_particle_lost(const typename dealii::Particles::ParticleIterator<dim> &particle,
+                     const typename dealii::Triangulation<dim>::active_cell_iterator &cell);
+
+    void
+    update_bounding_boxes();
+
+    /**
+     * Insert `points` (given on rank 0 only) and let `init(particle, k)` set
+     * the properties of the particle made from points[k] on its owner.
+     */
+    void
+    insert_from_root(
+      const std::vector<dealii::Point<dim>> &points,
+      const std::function<void(dealii::Particles::ParticleAccessor<dim> &, const unsigned int)> &init);
+
+    void
+    check_count(const std::string &what, const unsigned long long n_before);
+
+    SimulationContext<dim>                  context;
+    PropertyLayout                          property_layout;
+    dealii::Particles::ParticleHandler<dim> particle_handler;
+
+    // parameters
+    std::string                                         insertion_method;
+    std::vector<dealii::Point<dim>>                     insertion_points;
+    double                                              diameter = 1e-3;
+    double                                              density  = 2500;
+    std::string                                         motion;
+    std::unique_ptr<dealii::FunctionParser<dim>>        velocity_function;
+    double                                              cfl = 0.5;
+    std::map<dealii::types::boundary_id, ParticleBoundary> boundary_types;
+
+    // slots
+    unsigned int velocity_index = 0;
+    unsigned int diameter_index = 0;
+
+    // accounting
+    unsigned long long                   n_removed_total = 0;
+    unsigned long long                   n_removed_now   = 0;
+    unsigned long long                   n_reinserted    = 0;
+    std::vector<std::string>             leaks;
+    std::vector<dealii::Point<dim>>      stray_positions;
+    std::vector<std::vector<double>>     stray_properties;
+    std::vector<dealii::types::particle_index> stray_ids;
+    std::vector<std::vector<dealii::BoundingBox<dim>>> global_bounding_boxes;
+    unsigned long long                   expected_count = 0;
+    double                               minimum_cell_size = 0;
+
+    PvdRecord pvd;
+  };
+} // namespace vofdem

@@ -1,0 +1,490 @@
+// Mesh generators: box, weir channel (seed Tables 2-3), gmsh input.
+#include <deal.II/distributed/tria.h>
+
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/manifold_lib.h>
+#include <deal.II/grid/tria.h>
+
+#include <vofdem/core/input_error.h>
+#include <vofdem/core/mesh.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+
+namespace vofdem
+{
+  using namespace dealii;
+
+  namespace
+  {
+    constexpr types::manifold_id weir_manifold_id = 1;
+    constexpr types::manifold_id tfi_manifold_id  = 2;
+
+    enum WeirBoundary : types::boundary_id
+    {
+      inlet      = 0,
+      outlet     = 1,
+      bottom     = 2,
+      weir       = 3,
+      atmosphere = 4,
+      sides      = 5
+    };
+
+    /** Vertices and cells of one structured block, mapped from [0,1]^2. */
+    template <typename PointFunction>
+    void
+    add_block(const unsigned int          n_s,
+              const unsigned int          n_r,
+              const PointFunction &       point,
+              std::vector<Point<2>> &     vertices,
+              std::vector<CellData<2>> &  cells)
+    {
+      const unsigned int first = vertices.size();
+      for (unsigned int j = 0; j <= n_r; ++j)
+        for (unsigned int i = 0; i <= n_s; ++i)
+          vertices.push_back(point(double(i) / n_s, double(j) / n_r));
+      for (unsigned int j = 0; j < n_r; ++j)
+        for (unsigned int i = 0; i < n_s; ++i)
+          {
+            CellData<2> cell;
+            cell.vertices[0] = first + j * (n_s + 1) + i;
+            cell.vertices[1] = cell.vertices[0] + 1;
+            cell.vertices[2] = cell.vertices[0] + n_s + 1;
+            cell.vertices[3] = cell.vertices[2] + 1;
+            cells.push_back(cell);
+          }
+    }
+
+    unsigned int
+    cells_for(const double length, const double h)
+    {
+      return std::max(1u, static_cast<unsigned int>(std::ceil(length / h - 1e-9)));
+    }
+
+    /**
+     * The 2D weir channel: the flow runs in +x, gravity in -y. The half
+     * cylinder of radius R stands on the bottom, surrounded by a ring block
+     * out to a square of half-width 2R; straight blocks fill the rest.
+     */
+    void
+    weir_coarse_mesh_2d(const MeshParameters &p, Triangulation<2> &tria)
+    {
+      const double R  = p.weir_height;
+      const double b  = 2 * R;
+      const double xc = p.inlet_length + R;
+      const double xa = xc - b, xb = xc + b;
+      const double L  = p.inlet_length + 2 * R + p.outlet_length;
+      const double H  = p.channel_height;
+      const double h  = p.coarse_cell_size;
+
+      const unsigned int k   = cells_for(b, h);
+      const unsigned int m   = cells_for(H - b, h);
+      const unsigned int n_r = cells_for(0.5 * (b - R + std::sqrt(2.) * b - R), h);
+      const unsigned int n_u = cells_for(xa, h);
+      const unsigned int n_d = cells_for(L - xb, h);
+
+      std::vector<Point<2>>    vertices;
+      std::vector<CellData<2>> cells;
+      const auto rectangle = [](const double x0, const double x1, const double y0, const double y1) {
+        return [=](const double s, const double r) {
+          return Point<2>(x0 + s * (x1 - x0), y0 + r * (y1 - y0));
+        };
+      };
+      add_block(n_u, k, rectangle(0, xa, 0, b), vertices, cells);
+      add_block(n_u, m, rectangle(0, xa, b, H), vertices, cells);
+      add_block(2 * k, m, rectangle(xa, xb, b, H), vertices, cells);
+      add_block(n_d, k, rectangle(xb, L, 0, b), vertices, cells);
+      add_block(n_d, m, rectangle(xb, L, b, H), vertices, cells);
+
+      // Ring: s runs from the left bottom corner up, over the top and down the
+      // right side of the square; the inner point moves on the circle so that
+      // the square's corners meet the 135 and 45 degree points.
+      const auto ring = [=](const double s, const double r) {
+        double   angle;
+        Point<2> outer;
+        if (s <= 0.25)
+          {
+            angle = M_PI - (s / 0.25) * (M_PI / 4);
+            outer = Point<2>(xa, (s / 0.25) * b);
+          }
+        else if (s <= 0.75)
+          {
+            angle = 0.75 * M_PI - ((s - 0.25) / 0.5) * (M_PI / 2);
+            outer = Point<2>(xa + ((s - 0.25) / 0.5) * 2 * b, b);
+          }
+        else
+          {
+            angle = 0.25 * M_PI - ((s - 0.75) / 0.25) * (M_PI / 4);
+            outer = Point<2>(xb, b - ((s - 0.75) / 0.25) * b);
+          }
+        const Point<2> inner(xc + R * std::cos(angle), R * std::sin(angle));
+        return Point<2>((1 - r) * inner[0] + r * outer[0], (1 - r) * inner[1] + r * outer[1]);
+      };
+      add_block(4 * k, n_r, ring, vertices, cells);
+
+      SubCellData               subcell_data;
+      std::vector<unsigned int> considered;
+      GridTools::delete_duplicated_vertices(vertices, cells, subcell_data, considered, 1e-9 * L);
+      tria.create_triangulation(vertices, cells, subcell_data);
+    }
+
+    /** Boundary and manifold ids of the weir channel, from face and cell centres. */
+    template <int dim>
+    void
+    set_weir_ids(Triangulation<dim> &tria, const MeshParameters &p)
+    {
+      const unsigned int up = dim - 1; // the vertical axis
+      const double       R  = p.weir_height;
+      const double       xc = p.inlet_length + R;
+      const double       L  = p.inlet_length + 2 * R + p.outlet_length;
+      const double       H  = p.channel_height;
+      const double       tol = 1e-9 * L;
+      for (const auto &cell : tria.active_cell_iterators())
+        {
+          const Point<dim> c = cell->center();
+          if (c[up] < 2 * R && std::abs(c[0] - xc) < 2 * R)
+            cell->set_all_manifold_ids(tfi_manifold_id);
+        }
+      for (const auto &cell : tria.active_cell_iterators())
+        for (const auto &face : cell->face_iterators())
+          if (face->at_boundary())
+            {
+              const Point<dim> f = face->center();
+              types::boundary_id id;
+              if (std::abs(f[0]) < tol)
+                id = inlet;
+              else if (std::abs(f[0] - L) < tol)
+                id = outlet;
+              else if (std::abs(f[up] - H) < tol)
+                id = atmosphere;
+              else if (dim == 3 && std::abs(std::abs(f[1]) - 0.5 * p.width) < tol)
+                id = sides;
+              else if (std::abs(f[up]) < tol)
+                id = bottom;
+              else
+                {
+                  id = weir;
+                  face->set_all_manifold_ids(weir_manifold_id);
+                }
+              face->set_boundary_id(id);
+            }
+    }
+
+    void
+    weir_mesh(const MeshParameters &p, parallel::distributed::Triangulation<2, 2> &tria)
+    {
+      weir_coarse_mesh_2d(p, tria);
+      set_weir_ids(tria, p);
+      tria.set_manifold(weir_manifold_id, PolarManifold<2>(Point<2>(p.inlet_length + p.weir_height, 0)));
+      TransfiniteInterpolationManifold<2> tfi;
+      tfi.initialize(tria);
+      tria.set_manifold(tfi_manifold_id, tfi);
+    }
+
+    void
+    weir_mesh(const MeshParameters &p, parallel::distributed::Triangulation<3, 3> &tria)
+    {
+      Triangulation<2> plane;
+      weir_coarse_mesh_2d(p, plane);
+      Triangulation<3> extruded;
+      const unsigned int layers = cells_for(p.width, p.coarse_cell_size);
+      GridGenerator::extrude_triangulation(plane, layers + 1, p.width, extruded);
+      // (x, y, z) -> (x, w/2 - z, y): a proper rotation, so that z is vertical
+      // and the slice is centred on y = 0.
+      const double w = p.width;
+      GridTools::transform([w](const Point<3> &q) { return Point<3>(q[0], 0.5 * w - q[2], q[1]); },
+                           extruded);
+      tria.copy_triangulation(extruded);
+      set_weir_ids(tria, p);
+      tria.set_manifold(weir_manifold_id,
+                        CylindricalManifold<3>(Tensor<1, 3>({0., 1., 0.}),
+                                               Point<3>(p.inlet_length + p.weir_height, 0, 0)));
+      TransfiniteInterpolationManifold<3> tfi;
+      tfi.initialize(tria);
+      tria.set_manifold(tfi_manifold_id, tfi);
+    }
+
+    std::map<types::boundary_id, std::string>
+    default_names(const std::string &type, const unsigned int dim)
+    {
+      std::map<types::boundary_id, std::string> names;
+      if (type == "box")
+        {
+          const char *axis = "xyz";
+          for (unsigned int d = 0; d < dim; ++d)
+            {
+              names[2 * d]     = std::string(1, axis[d]) + "min";
+              names[2 * d + 1] = std::string(1, axis[d]) + "max";
+            }
+        }
+      else if (type == "weir")
+        {
+          names = {{inlet, "inlet"}, {outlet, "outlet"}, {bottom, "bottom"},
+                   {weir, "weir"},   {atmosphere, "atmosphere"}};
+          if (dim == 3)
+            names[sides] = "sides";
+        }
+      return names;
+    }
+  } // namespace
+
+
+
+  types::boundary_id
+  BoundaryInfo::id(const std::string &name, const std::string &parameter) const
+  {
+    for (const auto &[id, n] : names)
+      if (n == name)
+        return id;
+    std::string allowed;
+    for (const auto &n : all_names())
+      allowed += (allowed.empty() ? "" : ", ") + n;
+    throw InputError("`" + parameter + "` names boundary '" + name +
+                     "', which the mesh does not have; its boundaries are: " + allowed +
+                     " (see `Boundary names` in `subsection Mesh`).");
+  }
+
+
+
+  std::vector<std::string>
+  BoundaryInfo::all_names() const
+  {
+    std::vector<std::string> result;
+    for (const auto &entry : names)
+      result.push_back(entry.second);
+    return result;
+  }
+
+
+
+  void
+  MeshParameters::declare_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Mesh");
+    prm.declare_entry("Type",
+                      "box",
+                      Patterns::Selection("box|weir|gmsh"),
+                      "`box`: a rectangle/brick (subsection Box), boundaries "
+                      "xmin, xmax, ymin, ymax(, zmin, zmax). `weir`: the seed's "
+                      "channel with a half-cylinder weir (subsection Weir); flow "
+                      "in +x, vertical axis y in 2D and z in 3D; boundaries inlet, "
+                      "outlet, bottom, weir, atmosphere(, sides). `gmsh`: a .msh "
+                      "file (subsection Gmsh); name its physical ids in `Boundary "
+                      "names`.");
+    prm.declare_entry("Initial global refinement",
+                      "0",
+                      Patterns::Integer(0, 20),
+                      "Global refinements of the coarse mesh before the run.");
+    prm.declare_entry("Boundary names",
+                      "",
+                      Patterns::Anything(),
+                      "Comma-separated `key: name` pairs that (re)name boundaries; "
+                      "the key is a boundary id or a generator's default name, e.g. "
+                      "`xmin: inlet, 1: outlet`. Each name gets a subsection in "
+                      "`subsection Boundary conditions`.");
+    prm.enter_subsection("Box");
+    prm.declare_entry("Lower corner", "0, 0, 0", Patterns::Anything(),
+                      "Lowest corner (m), dim comma-separated coordinates.");
+    prm.declare_entry("Upper corner", "1, 1, 1", Patterns::Anything(),
+                      "Highest corner (m), dim comma-separated coordinates.");
+    prm.declare_entry("Subdivisions", "1, 1, 1", Patterns::Anything(),
+                      "Coarse cells per direction, dim comma-separated integers.");
+    prm.leave_subsection();
+    prm.enter_subsection("Weir");
+    prm.declare_entry("Inlet length", "0.5", Patterns::Double(0.),
+                      "Distance from the inlet to the foot of the weir (m) [seed Table 2].");
+    prm.declare_entry("Outlet length", "1.0", Patterns::Double(0.),
+                      "Distance from the downstream foot of the weir to the outlet (m).");
+    prm.declare_entry("Weir height", "0.095", Patterns::Double(0.),
+                      "Radius = height of the half-cylinder weir (m).");
+    prm.declare_entry("Channel height", "0.342", Patterns::Double(0.),
+                      "Height of the domain (m).");
+    prm.declare_entry("Width", "0.04", Patterns::Double(0.),
+                      "Width of the 3D slice (m), centred on y = 0; unused in 2D.");
+    prm.declare_entry("Coarse cell size", "0.095", Patterns::Double(0.),
+                      "Target size of the coarse cells (m); refinement halves it.");
+    prm.leave_subsection();
+    prm.enter_subsection("Gmsh");
+    prm.declare_entry("File name", "", Patterns::Anything(),
+                      "The .msh file, relative to the working directory.");
+    prm.leave_subsection();
+    prm.leave_subsection();
+  }
+
+
+
+  void
+  MeshParameters::parse_parameters(ParameterHandler &prm, const unsigned int dim)
+  {
+    prm.enter_subsection("Mesh");
+    type               = prm.get("Type");
+    initial_refinement = prm.get_integer("Initial global refinement");
+    boundary_names     = prm.get("Boundary names");
+    prm.enter_subsection("Box");
+    lower = get_double_list(prm, "Lower corner");
+    upper = get_double_list(prm, "Upper corner");
+    std::vector<double> n = get_double_list(prm, "Subdivisions");
+    prm.leave_subsection();
+    prm.enter_subsection("Weir");
+    inlet_length     = get_positive(prm, "Inlet length", "subsection Mesh / subsection Weir");
+    outlet_length    = get_positive(prm, "Outlet length", "subsection Mesh / subsection Weir");
+    weir_height      = get_positive(prm, "Weir height", "subsection Mesh / subsection Weir");
+    channel_height   = get_positive(prm, "Channel height", "subsection Mesh / subsection Weir");
+    width            = get_positive(prm, "Width", "subsection Mesh / subsection Weir");
+    coarse_cell_size = get_positive(prm, "Coarse cell size", "subsection Mesh / subsection Weir");
+    prm.leave_subsection();
+    prm.enter_subsection("Gmsh");
+    file_name = prm.get("File name");
+    prm.leave_subsection();
+    prm.leave_subsection();
+
+    if (type == "box")
+      {
+        const std::string where = "subsection Mesh / subsection Box";
+        for (const auto &[name, list] : {std::pair<std::string, std::size_t>{"Lower corner", lower.size()},
+                                         {"Upper corner", upper.size()},
+                                         {"Subdivisions", n.size()}})
+          check_input(list >= dim,
+                      "`" + name + "` in `" + where + "` needs " + std::to_string(dim) +
+                        " comma-separated values for a " + std::to_string(dim) + "D scene.");
+        lower.resize(dim);
+        upper.resize(dim);
+        subdivisions.resize(dim);
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            check_input(upper[d] > lower[d],
+                        "`Upper corner` must exceed `Lower corner` in every coordinate (`" + where +
+                          "`); coordinate " + std::to_string(d) + " does not.");
+            check_input(n[d] >= 1 && n[d] == std::floor(n[d]),
+                        "`Subdivisions` in `" + where + "` must be whole numbers >= 1.");
+            subdivisions[d] = static_cast<unsigned int>(n[d]);
+          }
+      }
+    else if (type == "weir")
+      {
+        const std::string where = "subsection Mesh / subsection Weir";
+        check_input(inlet_length > weir_height && outlet_length > weir_height,
+                    "`Inlet length` and `Outlet length` in `" + where +
+                      "` must exceed `Weir height` (the block around the weir is 2R wide).");
+        check_input(channel_height > 2 * weir_height,
+                    "`Channel height` in `" + where + "` must exceed twice `Weir height`.");
+      }
+    else
+      {
+        check_input(!file_name.empty(),
+                    "`Type = gmsh` in `subsection Mesh` needs `File name` in `subsection Gmsh`.");
+        std::ifstream f(file_name);
+        check_input(static_cast<bool>(f),
+                    "Mesh file '" + file_name + "' (`File name` in `subsection Mesh / subsection "
+                    "Gmsh`) cannot be opened; the path is relative to the working directory.");
+      }
+  }
+
+
+
+  BoundaryInfo
+  MeshParameters::boundary_info(const unsigned int dim) const
+  {
+    BoundaryInfo info;
+    info.names = default_names(type, dim);
+    const auto defaults = info.names;
+    for (const auto &pair : split_and_trim(boundary_names, ','))
+      {
+        const auto colon = pair.find(':');
+        check_input(colon != std::string::npos,
+                    "`Boundary names` in `subsection Mesh`: '" + pair +
+                      "' is not of the form `key: name` (key = id or default name).");
+        const std::string key  = trim(pair.substr(0, colon));
+        const std::string name = trim(pair.substr(colon + 1));
+        check_input(!name.empty() && name.find_first_of(" \t/") == std::string::npos,
+                    "`Boundary names` in `subsection Mesh`: the name for '" + key +
+                      "' must be one word without '/'.");
+        bool found = false;
+        for (const auto &[id, default_name] : defaults)
+          if (default_name == key)
+            {
+              info.names[id] = name;
+              found          = true;
+            }
+        if (!found)
+          {
+            check_input(key.find_first_not_of("0123456789") == std::string::npos,
+                        "`Boundary names` in `subsection Mesh`: '" + key +
+                          "' is neither a boundary id nor a default name of the `" + type +
+                          "` mesh.");
+            info.names[static_cast<types::boundary_id>(std::stoul(key))] = name;
+          }
+      }
+    std::set<std::string> unique;
+    for (const auto &entry : info.names)
+      check_input(unique.insert(entry.second).second,
+                  "`Boundary names` in `subsection Mesh` gives the name '" + entry.second +
+                    "' to two boundaries; names must be unique.");
+    return info;
+  }
+
+
+
+  template <int dim>
+  void
+  create_coarse_mesh(parallel::distributed::Triangulation<dim, dim> &tria,
+                     const MeshParameters &                         p,
+                     const BoundaryInfo &                           info)
+  {
+    if (p.type == "box")
+      {
+        Point<dim> lower, upper;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            lower[d] = p.lower[d];
+            upper[d] = p.upper[d];
+          }
+        GridGenerator::subdivided_hyper_rectangle(tria, p.subdivisions, lower, upper, true);
+      }
+    else if (p.type == "weir")
+      weir_mesh(p, tria);
+    else
+      {
+        GridIn<dim> grid_in;
+        grid_in.attach_triangulation(tria);
+        std::ifstream file(p.file_name);
+        try
+          {
+            grid_in.read_msh(file);
+          }
+        catch (const std::exception &e)
+          {
+            throw InputError("Mesh file '" + p.file_name +
+                             "' could not be read as a gmsh .msh file of dimension " +
+                             std::to_string(dim) + ".");
+          }
+      }
+
+    std::set<types::boundary_id> present;
+    for (const auto &cell : tria.active_cell_iterators())
+      for (const auto &face : cell->face_iterators())
+        if (face->at_boundary())
+          present.insert(face->boundary_id());
+    for (const auto id : present)
+      check_input(info.names.count(id) == 1,
+                  "The mesh has boundary id " + std::to_string(id) +
+                    " without a name: add `" + std::to_string(id) +
+                    ": <name>` to `Boundary names` in `subsection Mesh`.");
+    for (const auto &[id, name] : info.names)
+      check_input(present.count(id) == 1,
+                  "`Boundary names` in `subsection Mesh` names boundary id " + std::to_string(id) +
+                    " ('" + name + "'), which the mesh does not have.");
+  }
+
+  template void
+  create_coarse_mesh<2>(parallel::distributed::Triangulation<2, 2> &,
+                        const MeshParameters &,
+                        const BoundaryInfo &);
+  template void
+  create_coarse_mesh<3>(parallel::distributed::Triangulation<3, 3> &,
+                        const MeshParameters &,
+                        const BoundaryInfo &);
+} // namespace vofdem

@@ -1,0 +1,599 @@
+// The time loop: setup, steps, adaptation, repartition, statistics, output, checkpoints.
+#include <deal.II/base/mpi.h>
+
+#include <deal.II/numerics/data_out.h>
+
+#include <vofdem/core/input_error.h>
+#include <vofdem/core/simulation.h>
+#include <vofdem/particles/particle_system.h>
+#include <vofdem/physics/scalar_field.h>
+
+#include <boost/archive/text_iarchive.hpp>
+#include <boost/archive/text_oarchive.hpp>
+#include <boost/serialization/map.hpp>
+#include <boost/serialization/string.hpp>
+#include <boost/serialization/utility.hpp>
+#include <boost/serialization/vector.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <unistd.h>
+
+namespace vofdem
+{
+  using namespace dealii;
+  namespace fs = std::filesystem;
+
+  namespace
+  {
+    const auto program_start = std::chrono::steady_clock::now();
+
+    std::string
+    format_seconds(const double s)
+    {
+      char buffer[32];
+      if (s < 60)
+        std::snprintf(buffer, sizeof(buffer), "%.1fs", s);
+      else if (s < 3600)
+        std::snprintf(buffer, sizeof(buffer), "%dm%02ds", int(s) / 60, int(s) % 60);
+      else
+        std::snprintf(buffer, sizeof(buffer), "%dh%02dm", int(s) / 3600, (int(s) % 3600) / 60);
+      return buffer;
+    }
+
+    /** The files of one run in its output folder (what Overwrite = true replaces). */
+    bool
+    is_run_file(const fs::path &path)
+    {
+      const std::string name = path.filename().string();
+      const std::string ext  = path.extension().string();
+      return name == "statistics.csv" || name == "checkpoint.last" ||
+             name.rfind("checkpoint-", 0) == 0 || ext == ".pvd" || ext == ".pvtu" ||
+             ext == ".vtu" || ext == ".xdmf" || ext == ".h5";
+    }
+  } // namespace
+
+
+
+  double
+  wall_time()
+  {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - program_start).count();
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::declare_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Load balancing");
+    prm.declare_entry("Frequency",
+                      "0",
+                      Patterns::Integer(0),
+                      "Repartition the mesh among the MPI ranks every this many steps "
+                      "(0: only when the mesh is adapted).");
+    prm.declare_entry("Cell weight", "100", Patterns::Integer(1),
+                      "Work of a cell, relative to `Particle weight`.");
+    prm.declare_entry("Particle weight", "10", Patterns::Integer(0),
+                      "Work of a particle in a cell, relative to `Cell weight`.");
+    prm.leave_subsection();
+    prm.enter_subsection("Mesh");
+    prm.declare_entry("Mapping degree", "1", Patterns::Integer(1, 4),
+                      "Polynomial degree of the mapping (2 follows curved boundaries "
+                      "inside cells).");
+    prm.leave_subsection();
+  }
+
+
+
+  template <int dim>
+  Simulation<dim>::Simulation(ParameterHandler &prm, const MPI_Comm comm)
+    : mpi_communicator(comm)
+    , pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0)
+    , timer(comm, pcout, TimerOutput::never, TimerOutput::wall_times)
+    // Mesh reconstruction after repartitioning keeps the cell order
+    // reproducible across checkpoint/resume. No deal.II smoothing: p4est
+    // enforces the 2:1 balance itself, and local smoothing near partition
+    // boundaries would make the mesh depend on the number of ranks.
+    , triangulation(comm,
+                    Triangulation<dim>::none,
+                    parallel::distributed::Triangulation<dim>::mesh_reconstruction_after_repartitioning)
+    , statistics(comm)
+  {
+    control.parse_parameters(prm);
+    output.parse_parameters(prm);
+    checkpoint.parse_parameters(prm);
+    mesh.parse_parameters(prm, dim);
+    boundaries = mesh.boundary_info(dim);
+    adaptivity.parse_parameters(prm, mesh.initial_refinement);
+    prm.enter_subsection("Load balancing");
+    load_balance_frequency = prm.get_integer("Frequency");
+    cell_weight            = prm.get_integer("Cell weight");
+    particle_weight        = prm.get_integer("Particle weight");
+    prm.leave_subsection();
+    prm.enter_subsection("Mesh");
+    mapping_degree = prm.get_integer("Mapping degree");
+    prm.leave_subsection();
+    check_input(control.method == SimulationControlParameters::Method::transient,
+                "`Method = steady` in `subsection Simulation control` needs a physics with a "
+                "steady solver; none of this scene's physics has one yet.");
+
+    mapping = std::make_unique<MappingQ<dim>>(mapping_degree);
+    prepare_output_directory();
+    make_mesh();
+    setup_physics(prm);
+  }
+
+
+
+  template <int dim>
+  Simulation<dim>::~Simulation() = default;
+
+
+
+  template <int dim>
+  SimulationContext<dim>
+  Simulation<dim>::context()
+  {
+    return SimulationContext<dim>{mpi_communicator,
+                                  triangulation,
+                                  *mapping,
+                                  time,
+                                  boundaries,
+                                  timer,
+                                  control.random_seed,
+                                  output.directory,
+                                  particles.get()};
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::prepare_output_directory()
+  {
+    const fs::path dir(output.directory);
+    int            ok = 1;
+    std::string    problem;
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      {
+        std::error_code error;
+        if (checkpoint.resume)
+          {
+            if (!fs::exists(dir / "checkpoint.last"))
+              {
+                ok      = 0;
+                problem = "`Resume = true` in `subsection Checkpoint`, but '" + dir.string() +
+                          "' holds no complete checkpoint (checkpoint.last); run without Resume "
+                          "first, or set `Directory` in `subsection Output` to the folder of "
+                          "the run to continue.";
+              }
+          }
+        else if (fs::exists(dir / "statistics.csv") && !output.overwrite)
+          {
+            ok      = 0;
+            problem = "The output folder '" + dir.string() +
+                      "' already holds a run (statistics.csv). Choose another `Directory` in "
+                      "`subsection Output`, or set `Overwrite = true` there to replace it.";
+          }
+        else
+          {
+            fs::create_directories(dir, error);
+            if (output.overwrite && fs::exists(dir))
+              for (const auto &entry : fs::directory_iterator(dir, error))
+                if (is_run_file(entry.path()))
+                  fs::remove_all(entry.path(), error);
+            std::ofstream probe(dir / ".vofdem-write-test");
+            if (!probe)
+              {
+                ok      = 0;
+                problem = "Cannot write into the output folder '" + dir.string() +
+                          "' (`Directory` in `subsection Output`): choose a writable folder.";
+              }
+            else
+              {
+                probe.close();
+                fs::remove(dir / ".vofdem-write-test", error);
+              }
+          }
+      }
+    ok = Utilities::MPI::broadcast(mpi_communicator, ok, 0);
+    problem = Utilities::MPI::broadcast(mpi_communicator, problem, 0);
+    check_input(ok == 1, problem);
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::make_mesh()
+  {
+    create_coarse_mesh(triangulation, mesh, boundaries);
+    if (!checkpoint.resume)
+      triangulation.refine_global(mesh.initial_refinement);
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::setup_physics(ParameterHandler &prm)
+  {
+    const auto ctx = context();
+    if (ParticleSystem<dim>::enabled(prm))
+      {
+        particles = std::make_unique<ParticleSystem<dim>>(ctx);
+        particles->parse_parameters(prm);
+        physics.push_back(particles.get());
+      }
+    if (ScalarField<dim>::enabled(prm))
+      {
+        auto field = std::make_unique<ScalarField<dim>>(context());
+        field->parse_parameters(prm);
+        physics.push_back(field.get());
+        owned_physics.push_back(std::move(field));
+      }
+
+    // The context handed out above has no particle pointer yet; give every
+    // physics made after the particles the final one.
+    if (particles)
+      particles->initialize();
+    if (particles)
+      {
+        triangulation.signals.weight.connect(
+          [this](const typename Triangulation<dim>::cell_iterator &cell,
+                 const typename Triangulation<dim>::CellStatus     status) -> unsigned int {
+            return cell_weight + particle_weight * particles->n_particles_in_cell_or_children(cell, status);
+          });
+      }
+
+
+    if (!checkpoint.resume)
+      for (auto *p : physics)
+        p->setup_dofs();
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::change_mesh(const bool refine)
+  {
+    TimerOutput::Scope scope(timer, refine ? "mesh adaptation" : "repartition");
+    for (auto *p : physics)
+      p->prepare_for_mesh_change();
+    if (refine)
+      triangulation.execute_coarsening_and_refinement();
+    else
+      triangulation.repartition();
+    for (auto *p : physics)
+      p->finish_mesh_change();
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::adapt_mesh()
+  {
+    bool flagged;
+    {
+      TimerOutput::Scope scope(timer, "refinement indicators");
+      flagged = adaptivity.flag_cells(context());
+    }
+    if (flagged)
+      change_mesh(true);
+  }
+
+
+
+  template <int dim>
+  bool
+  Simulation<dim>::load_balancing_due() const
+  {
+    return Utilities::MPI::n_mpi_processes(mpi_communicator) > 1 && load_balance_frequency > 0 &&
+           time.step % load_balance_frequency == 0;
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::add_statistics_row()
+  {
+    TimerOutput::Scope scope(timer, "statistics");
+    statistics.add_integer("step", time.step);
+    statistics.add("time", time.time);
+    statistics.add("dt", time.dt);
+    statistics.add("wall_time", wall_time());
+    statistics.add_integer("cells", triangulation.n_global_active_cells());
+    types::global_dof_index n_dofs = 0;
+    for (const auto *p : physics)
+      n_dofs += p->n_dofs();
+    statistics.add_integer("dofs", n_dofs);
+    for (auto *p : physics)
+      p->add_statistics(statistics);
+    const std::string bad = statistics.first_non_finite();
+    if (!bad.empty())
+      {
+        std::ostringstream message;
+        message << "The run diverged at step " << time.step << " (t = " << time.time
+                << " s): `" << bad << "` is not finite. The last good checkpoint, if any, is "
+                << "kept in '" << output.directory << "' (resume with `Resume = true` after "
+                << "reducing `Time step` in `subsection Simulation control`).";
+        throw RunError(message.str());
+      }
+    statistics.end_row();
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::write_output()
+  {
+    if (last_output_step == time.step)
+      return;
+    TimerOutput::Scope scope(timer, "output");
+    last_output_step = time.step;
+    if (output.write_fields)
+      {
+        DataOut<dim> data_out;
+        data_out.attach_triangulation(triangulation);
+        for (const auto *p : physics)
+          p->add_data_vectors(data_out);
+        Vector<float> subdomain(triangulation.n_active_cells());
+        Vector<float> level(triangulation.n_active_cells());
+        for (const auto &cell : triangulation.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              subdomain[cell->active_cell_index()] = cell->subdomain_id();
+              level[cell->active_cell_index()]     = cell->level();
+            }
+        data_out.add_data_vector(subdomain, "subdomain");
+        data_out.add_data_vector(level, "level");
+        data_out.build_patches(*mapping, mapping_degree, DataOut<dim>::curved_inner_cells);
+
+        if (output.format == "vtu")
+          {
+            const std::string file = data_out.write_vtu_with_pvtu_record(
+              output.directory + "/", "fields", output_index, mpi_communicator, 5);
+            field_pvd.add(output.directory, "fields", time.time, file, mpi_communicator);
+          }
+        else
+          {
+            DataOutBase::DataOutFilter filter(DataOutBase::DataOutFilterFlags(true, true));
+            data_out.write_filtered_data(filter);
+            const std::string h5 = "fields-" + Utilities::int_to_string(output_index, 5) + ".h5";
+            data_out.write_hdf5_parallel(filter, output.directory + "/" + h5, mpi_communicator);
+            xdmf_entries.push_back(data_out.create_xdmf_entry(filter, h5, time.time, mpi_communicator));
+            data_out.write_xdmf_file(xdmf_entries, output.directory + "/fields.xdmf", mpi_communicator);
+          }
+      }
+    if (output.write_particles)
+      for (auto *p : physics)
+        p->write_output(output_index);
+    ++output_index;
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::write_checkpoint()
+  {
+    TimerOutput::Scope scope(timer, "checkpoint");
+    checkpoint_slot     = 1 - checkpoint_slot;
+    const fs::path dir  = fs::path(output.directory) / ("checkpoint-" + std::to_string(checkpoint_slot));
+    const bool     root = Utilities::MPI::this_mpi_process(mpi_communicator) == 0;
+    if (root)
+      {
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+      }
+    MPI_Barrier(mpi_communicator);
+
+    for (auto *p : physics)
+      p->prepare_for_serialization();
+    triangulation.save((dir / "triangulation").string());
+
+    std::map<std::string, std::string> states;
+    for (const auto *p : physics)
+      states[p->name()] = p->save_state();
+    if (root)
+      {
+        std::ofstream                 file(dir / "metadata");
+        boost::archive::text_oarchive archive(file);
+        const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(mpi_communicator);
+        archive << n_ranks << time << output_index << last_output_step << field_pvd << xdmf_entries
+                << progress_decile << states;
+      }
+    MPI_Barrier(mpi_communicator);
+    if (root)
+      {
+        // The pointer to the newest set is replaced last and atomically, so a
+        // crash while writing leaves the previous set in force.
+        const fs::path tmp = fs::path(output.directory) / "checkpoint.last.tmp";
+        {
+          std::ofstream pointer(tmp);
+          pointer << checkpoint_slot << ' ' << time.step << '\n';
+        }
+        fs::rename(tmp, fs::path(output.directory) / "checkpoint.last");
+      }
+    last_checkpoint_wall = wall_time();
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::read_checkpoint()
+  {
+    TimerOutput::Scope scope(timer, "checkpoint");
+    unsigned int       slot = 0;
+    {
+      std::ifstream pointer(fs::path(output.directory) / "checkpoint.last");
+      pointer >> slot;
+    }
+    checkpoint_slot    = slot;
+    const fs::path dir = fs::path(output.directory) / ("checkpoint-" + std::to_string(slot));
+
+    unsigned int                       n_ranks = 0;
+    std::map<std::string, std::string> states;
+    {
+      std::ifstream file(dir / "metadata");
+      check_input(static_cast<bool>(file),
+                  "Resume: the checkpoint '" + dir.string() + "' has no metadata file.");
+      boost::archive::text_iarchive archive(file);
+      archive >> n_ranks >> time >> output_index >> last_output_step >> field_pvd >> xdmf_entries >>
+        progress_decile >> states;
+    }
+    const unsigned int n_now = Utilities::MPI::n_mpi_processes(mpi_communicator);
+    if (n_ranks != n_now)
+      pcout << "Note: the checkpoint was written on " << n_ranks << " ranks and is read on "
+            << n_now << "; the mesh is repartitioned and results may differ in the last digits."
+            << std::endl;
+    triangulation.load((dir / "triangulation").string(), n_ranks != n_now);
+
+    for (auto *p : physics)
+      {
+        check_input(states.count(p->name()) == 1,
+                    "Resume: the checkpoint has no state for '" + p->name() +
+                      "'; the scene was changed since it was written. Resume with the same scene.");
+        p->load_state(states[p->name()]);
+      }
+    for (auto *p : physics)
+      p->deserialize();
+    pcout << "Resumed from " << dir.string() << " at step " << time.step << ", t = " << time.time
+          << " s." << std::endl;
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::print_progress(const bool last)
+  {
+    if (Utilities::MPI::this_mpi_process(mpi_communicator) != 0 || last_progress_step == time.step)
+      return;
+    const double elapsed  = wall_time();
+    const double fraction = control.end_time > 0 ? time.time / control.end_time : 1.;
+    const double eta      = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
+    std::ostringstream line;
+    line << "step " << time.step << "  t = " << std::setprecision(6) << time.time << " s  dt = "
+         << std::setprecision(3) << time.dt << " s  wall " << format_seconds(elapsed) << "  ETA "
+         << format_seconds(eta);
+
+    if (control.progress_every > 0)
+      {
+        if (time.step % control.progress_every == 0 || last)
+          {
+            std::cout << line.str() << std::endl;
+            last_progress_step = time.step;
+          }
+      }
+    else if (isatty(STDOUT_FILENO))
+      std::cout << '\r' << line.str() << "    " << (last ? "\n" : "") << std::flush;
+    else
+      {
+        const unsigned int decile = static_cast<unsigned int>(std::floor(10 * fraction + 1e-9));
+        if (decile > progress_decile || last)
+          {
+            progress_decile    = decile;
+            last_progress_step = time.step;
+            std::cout << line.str() << std::endl;
+          }
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::run()
+  {
+    pcout << "vofdem: " << dim << "D scene on " << Utilities::MPI::n_mpi_processes(mpi_communicator)
+          << " MPI rank(s); output in '" << output.directory << "'" << std::endl;
+
+    const std::string statistics_file = output.directory + "/statistics.csv";
+    if (checkpoint.resume)
+      {
+        read_checkpoint();
+        statistics.open(statistics_file, time.step);
+      }
+    else
+      {
+        {
+          TimerOutput::Scope scope(timer, "setup");
+          if (particles)
+            particles->insert_initial_particles();
+          for (auto *p : physics)
+            p->set_initial_conditions();
+          for (unsigned int cycle = 0; cycle < adaptivity.initial_cycles(); ++cycle)
+            {
+              adapt_mesh();
+              for (auto *p : physics)
+                p->set_initial_conditions();
+            }
+        }
+        statistics.open(statistics_file);
+        add_statistics_row();
+        write_output();
+      }
+    last_checkpoint_wall = wall_time();
+
+    const double end = control.end_time;
+    while (time.time < end * (1 - 1e-12) &&
+           (control.maximum_steps == 0 || time.step < control.maximum_steps))
+      {
+        double dt = control.time_step;
+        for (const auto *p : physics)
+          dt = std::min(dt, p->maximum_time_step());
+        const double remaining = end - time.time;
+        if (dt >= remaining * (1 - 1e-9))
+          dt = remaining;
+
+        time.dt_old = time.dt;
+        time.dt     = dt;
+        time.time   = dt == remaining ? end : time.time + dt;
+        ++time.step;
+
+        for (auto *p : physics)
+          p->advance();
+
+        if (adaptivity.due(time.step))
+          adapt_mesh();
+        else if (load_balancing_due())
+          change_mesh(false);
+
+        add_statistics_row();
+        if (output.frequency > 0 && time.step % output.frequency == 0)
+          write_output();
+
+        const bool by_steps = checkpoint.frequency > 0 && time.step % checkpoint.frequency == 0;
+        const bool by_wall  = checkpoint.wall_minutes > 0 &&
+                             Utilities::MPI::max(wall_time() - last_checkpoint_wall, mpi_communicator) >=
+                               60 * checkpoint.wall_minutes;
+        if (by_steps || by_wall)
+          write_checkpoint();
+        print_progress(false);
+      }
+
+    write_output();
+    if (checkpoint.at_end)
+      write_checkpoint();
+    print_progress(true);
+    pcout << "Finished at step " << time.step << ", t = " << time.time << " s. Results in '"
+          << output.directory << "' (statistics.csv, fields.pvd, particles.pvd)." << std::endl;
+    timer.print_wall_time_statistics(mpi_communicator);
+  }
+
+  template class Simulation<2>;
+  template class Simulation<3>;
+} // namespace vofdem

@@ -1,0 +1,177 @@
+// statistics.csv writer.
+#include <vofdem/core/input_error.h>
+#include <vofdem/core/statistics.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace vofdem
+{
+  namespace
+  {
+    std::vector<std::string>
+    split_csv_line(const std::string &line)
+    {
+      std::vector<std::string> result;
+      std::stringstream        ss(line);
+      std::string              item;
+      while (std::getline(ss, item, ','))
+        result.push_back(item);
+      return result;
+    }
+
+    int
+    rank_of(const MPI_Comm comm)
+    {
+      int rank = 0;
+      MPI_Comm_rank(comm, &rank);
+      return rank;
+    }
+  } // namespace
+
+
+
+  Statistics::Statistics(const MPI_Comm comm)
+    : comm(comm)
+  {}
+
+
+
+  void
+  Statistics::open(const std::string &name, const long long keep_until_step)
+  {
+    filename = name;
+    if (rank_of(comm) != 0)
+      return;
+
+    std::vector<std::string> kept_lines;
+    if (keep_until_step >= 0)
+      {
+        std::ifstream in(filename);
+        check_input(static_cast<bool>(in),
+                    "Resume: the earlier run's " + filename +
+                      " is missing; it is needed to continue the statistics.");
+        std::string line;
+        if (std::getline(in, line))
+          header_from_file = split_csv_line(line);
+        while (std::getline(in, line))
+          {
+            if (line.empty())
+              continue;
+            const long long step = std::stoll(line.substr(0, line.find(',')));
+            if (step <= keep_until_step)
+              kept_lines.push_back(line);
+          }
+      }
+
+    file.open(filename, std::ios::out | std::ios::trunc);
+    check_input(static_cast<bool>(file),
+                "Cannot write " + filename +
+                  ": check that `set Directory` in `subsection Output` names a "
+                  "writable folder.");
+    if (!header_from_file.empty())
+      {
+        for (unsigned int i = 0; i < header_from_file.size(); ++i)
+          file << (i == 0 ? "" : ",") << header_from_file[i];
+        file << '\n';
+        for (const auto &line : kept_lines)
+          file << line << '\n';
+        file.flush();
+        header_written = true;
+      }
+  }
+
+
+
+  void
+  Statistics::add_formatted(const std::string &column,
+                            const std::string &text,
+                            const double       value)
+  {
+    if (std::find(row_columns.begin(), row_columns.end(), column) !=
+        row_columns.end())
+      throw RunError("statistics column '" + column +
+                     "' was added twice in one row (a bug)");
+    row_columns.push_back(column);
+    row_texts.push_back(text);
+    row_values.push_back(value);
+  }
+
+
+
+  void
+  Statistics::add(const std::string &column, const double value)
+  {
+    char buffer[64];
+    std::snprintf(buffer, sizeof(buffer), "%.15g", value);
+    add_formatted(column, buffer, value);
+  }
+
+
+
+  void
+  Statistics::add_integer(const std::string &column, const long long value)
+  {
+    add_formatted(column, std::to_string(value), static_cast<double>(value));
+  }
+
+
+
+  double
+  Statistics::current(const std::string &column) const
+  {
+    const auto it = std::find(row_columns.begin(), row_columns.end(), column);
+    if (it == row_columns.end())
+      throw RunError("statistics column '" + column + "' is not in this row");
+    return row_values[it - row_columns.begin()];
+  }
+
+
+
+  std::string
+  Statistics::first_non_finite() const
+  {
+    for (unsigned int i = 0; i < row_values.size(); ++i)
+      if (!std::isfinite(row_values[i]))
+        return row_columns[i];
+    return "";
+  }
+
+
+
+  void
+  Statistics::end_row()
+  {
+    if (columns.empty())
+      {
+        columns = row_columns;
+        if (!header_from_file.empty() && header_from_file != columns)
+          throw InputError(
+            "Resume: the columns of " + filename +
+            " differ from those this scene writes; the scene file was changed "
+            "since the checkpoint. Resume with the same scene.");
+      }
+    else if (row_columns != columns)
+      throw RunError("statistics: a row has other columns than the header (a bug)");
+
+    if (rank_of(comm) == 0)
+      {
+        if (!header_written)
+          {
+            for (unsigned int i = 0; i < columns.size(); ++i)
+              file << (i == 0 ? "" : ",") << columns[i];
+            file << '\n';
+            header_written = true;
+          }
+        for (unsigned int i = 0; i < row_texts.size(); ++i)
+          file << (i == 0 ? "" : ",") << row_texts[i];
+        file << '\n';
+        file.flush();
+      }
+    row_columns.clear();
+    row_texts.clear();
+    row_values.clear();
+  }
+} // namespace vofdem

@@ -1,0 +1,94 @@
+// vofdem: run a scene file, print its parameters, or show help.
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
+
+#include <vofdem/core/input_error.h>
+#include <vofdem/core/scene.h>
+#include <vofdem/core/simulation.h>
+
+#include <iostream>
+#include <string>
+
+namespace
+{
+  const char *usage =
+    "Usage: vofdem SCENE.prm             run a scene (mpirun -np N vofdem SCENE.prm in parallel)\n"
+    "       vofdem --print-parameters [SCENE.prm]\n"
+    "                                    print every parameter with its documentation and\n"
+    "                                    default (or the scene's value) in prm syntax\n"
+    "       vofdem --help                this text\n"
+    "Documentation: doc/ (parameters: doc/parameters.prm).\n";
+
+  void
+  print_parameters(const std::string &filename)
+  {
+    if (filename.empty())
+      {
+        dealii::ParameterHandler prm;
+        vofdem::declare_scene_parameters(prm, 2, {"<boundary name>"});
+        prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
+      }
+    else
+      {
+        const vofdem::Scene scene = vofdem::read_scene(filename);
+        scene.prm->print_parameters(std::cout, dealii::ParameterHandler::PRM);
+      }
+  }
+} // namespace
+
+
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv);
+  const MPI_Comm comm = MPI_COMM_WORLD;
+  const bool     root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+  (void)vofdem::wall_time();
+
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  try
+    {
+      if (args.empty() || args[0] == "--help" || args[0] == "-h")
+        {
+          if (root)
+            std::cout << usage;
+          return args.empty() ? 1 : 0;
+        }
+      if (args[0] == "--print-parameters")
+        {
+          if (root)
+            print_parameters(args.size() > 1 ? args[1] : "");
+          return 0;
+        }
+      vofdem::check_input(args.size() == 1 && args[0].rfind("--", 0) != 0,
+                          "Unknown arguments; run `vofdem --help`.");
+
+      const vofdem::Scene scene = vofdem::read_scene(args[0]);
+      if (scene.dim == 2)
+        vofdem::Simulation<2>(*scene.prm, comm).run();
+      else
+        vofdem::Simulation<3>(*scene.prm, comm).run();
+    }
+  catch (const vofdem::InputError &e)
+    {
+      if (root)
+        std::cerr << "vofdem: error: " << e.what() << std::endl;
+      return 1;
+    }
+  catch (const vofdem::RunError &e)
+    {
+      // Run errors are found after global reductions, so every rank throws.
+      if (root)
+        std::cerr << "vofdem: run stopped: " << e.what() << std::endl;
+      return 2;
+    }
+  catch (const std::exception &e)
+    {
+      std::cerr << "vofdem: internal error on rank "
+                << dealii::Utilities::MPI::this_mpi_process(comm) << ": "
+                << vofdem::one_line(e.what()) << std::endl;
+      MPI_Abort(comm, 3);
+    }
+  return 0;
+}

@@ -1,0 +1,627 @@
+// The particle skeleton: insertion, prescribed motion, transfer, loss accounting, output.
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/timer.h>
+
+#include <deal.II/distributed/tria.h>
+
+#include <deal.II/fe/mapping.h>
+
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/filtered_iterator.h>
+
+#include <deal.II/particles/data_out.h>
+
+#include <vofdem/core/function.h>
+#include <vofdem/core/input_error.h>
+#include <vofdem/core/mesh.h>
+#include <vofdem/core/parameters.h>
+#include <vofdem/core/statistics.h>
+#include <vofdem/particles/particle_system.h>
+
+#include <boost/archive/text_iarchive.hpp>
+#include <boost/archive/text_oarchive.hpp>
+#include <boost/serialization/utility.hpp>
+#include <boost/serialization/vector.hpp>
+
+#include <random>
+#include <sstream>
+
+namespace vofdem
+{
+  using namespace dealii;
+
+  namespace
+  {
+    const std::string where_particles = "subsection Particles";
+
+    /** Outward normal of a boundary face, unnormalised, from its vertices. */
+    template <int dim>
+    Tensor<1, dim>
+    face_normal(const typename Triangulation<dim>::face_iterator &face, const Point<dim> &cell_center)
+    {
+      Tensor<1, dim> n;
+      if constexpr (dim == 2)
+        {
+          const Tensor<1, dim> t = face->vertex(1) - face->vertex(0);
+          n[0]                   = t[1];
+          n[1]                   = -t[0];
+        }
+      else
+        n = cross_product_3d(face->vertex(3) - face->vertex(0), face->vertex(2) - face->vertex(1));
+      if ((face->center() - cell_center) * n < 0)
+        n *= -1;
+      return n / n.norm();
+    }
+  } // namespace
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::declare_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Particles");
+    prm.declare_entry("Enabled", "false", Patterns::Bool(), "Does the scene have particles?");
+    prm.declare_entry("Diameter", "1e-3", Patterns::Double(0.), "Particle diameter (m).");
+    prm.declare_entry("Density", "2500", Patterns::Double(0.), "Particle density (kg/m^3).");
+    prm.declare_entry("Motion",
+                      "none",
+                      Patterns::Selection("none|prescribed velocity"),
+                      "`none`: particles stay. `prescribed velocity`: tracers moved "
+                      "with `subsection Velocity` by the midpoint rule.");
+    prm.declare_entry("Motion CFL",
+                      "0.5",
+                      Patterns::Double(0.),
+                      "Largest fraction of the smallest cell a particle may cross "
+                      "in one step; limits dt.");
+    prm.enter_subsection("Velocity");
+    declare_function(prm, dim == 2 ? "0; 0" : "0; 0; 0", "Prescribed particle velocity (m/s).");
+    prm.leave_subsection();
+    prm.enter_subsection("Insertion");
+    prm.declare_entry("Method",
+                      "none",
+                      Patterns::Selection("none|list|lattice"),
+                      "`list`: at `Positions`. `lattice`: the centres of a "
+                      "`Number per direction` lattice filling the box between "
+                      "`Lower corner` and `Upper corner`, moved by a random "
+                      "`Jitter` (fraction of the spacing).");
+    prm.declare_entry("Positions", "", Patterns::Anything(),
+                      "Points separated by ';', coordinates by ','.");
+    prm.declare_entry("Lower corner", "0, 0, 0", Patterns::Anything(), "Lattice box (m).");
+    prm.declare_entry("Upper corner", "1, 1, 1", Patterns::Anything(), "Lattice box (m).");
+    prm.declare_entry("Number per direction", "1, 1, 1", Patterns::Anything(),
+                      "Lattice points per direction, dim integers.");
+    prm.declare_entry("Jitter", "0", Patterns::Double(0., 1.),
+                      "Random displacement of lattice points, as a fraction of the spacing.");
+    prm.leave_subsection();
+    prm.leave_subsection();
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::declare_boundary_parameters(ParameterHandler &prm)
+  {
+    prm.declare_entry("Particles",
+                      "unset",
+                      Patterns::Selection("unset|wall|symmetry|outflow"),
+                      "What particles do here: `wall` and `symmetry` keep them in "
+                      "(crossing one is an error), `outflow` removes them and counts "
+                      "them in `particles_removed`. Must be set on every boundary "
+                      "when `subsection Particles` is enabled.");
+  }
+
+
+
+  template <int dim>
+  bool
+  ParticleSystem<dim>::enabled(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Particles");
+    const bool result = prm.get_bool("Enabled");
+    prm.leave_subsection();
+    return result;
+  }
+
+
+
+  template <int dim>
+  ParticleSystem<dim>::ParticleSystem(const SimulationContext<dim> &context)
+    : context(context)
+  {
+    velocity_index = property_layout.add("velocity", dim, true);
+    diameter_index = property_layout.add("diameter", 1, false);
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::parse_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Particles");
+    diameter = get_positive(prm, "Diameter", where_particles);
+    density  = get_positive(prm, "Density", where_particles);
+    motion   = prm.get("Motion");
+    cfl      = get_positive(prm, "Motion CFL", where_particles);
+    prm.enter_subsection("Velocity");
+    velocity_function = parse_function<dim>(prm, dim, where_particles + " / subsection Velocity");
+    prm.leave_subsection();
+    prm.enter_subsection("Insertion");
+    insertion_method = prm.get("Method");
+    const std::string where = where_particles + " / subsection Insertion";
+    insertion_points.clear();
+    if (insertion_method == "list")
+      {
+        for (const auto &text : split_and_trim(prm.get("Positions"), ';'))
+          {
+            std::vector<double> x;
+            for (const auto &c : split_and_trim(text, ','))
+              x.push_back(std::stod(c));
+            check_input(x.size() == dim,
+                        "`Positions` in `" + where + "`: '" + text + "' does not have " +
+                          std::to_string(dim) + " coordinates.");
+            Point<dim> p;
+            for (unsigned int d = 0; d < dim; ++d)
+              p[d] = x[d];
+            insertion_points.push_back(p);
+          }
+        check_input(!insertion_points.empty(),
+                    "`Method = list` in `" + where + "` needs at least one point in `Positions`.");
+      }
+    else if (insertion_method == "lattice")
+      {
+        const Point<dim>  lower = get_point<dim>(prm, "Lower corner", where);
+        const Point<dim>  upper = get_point<dim>(prm, "Upper corner", where);
+        const Point<dim>  count = get_point<dim>(prm, "Number per direction", where);
+        const double      jitter = prm.get_double("Jitter");
+        std::array<unsigned int, 3> n{{1, 1, 1}};
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            check_input(upper[d] > lower[d],
+                        "`Upper corner` must exceed `Lower corner` in `" + where + "`.");
+            check_input(count[d] >= 1 && count[d] == std::floor(count[d]),
+                        "`Number per direction` in `" + where + "` must be whole numbers >= 1.");
+            n[d] = static_cast<unsigned int>(count[d]);
+          }
+        // Only rank 0 inserts, so the points do not depend on the number of ranks.
+        if (Utilities::MPI::this_mpi_process(context.mpi_communicator) == 0)
+          {
+            std::mt19937_64                        rng(context.random_seed);
+            std::uniform_real_distribution<double> uniform(-0.5, 0.5);
+            for (unsigned int k = 0; k < n[2]; ++k)
+              for (unsigned int j = 0; j < n[1]; ++j)
+                for (unsigned int i = 0; i < n[0]; ++i)
+                  {
+                    const unsigned int index[3] = {i, j, k};
+                    Point<dim>         p;
+                    for (unsigned int d = 0; d < dim; ++d)
+                      {
+                        const double h = (upper[d] - lower[d]) / n[d];
+                        p[d] = lower[d] + (index[d] + 0.5 + jitter * uniform(rng)) * h;
+                      }
+                    insertion_points.push_back(p);
+                  }
+          }
+      }
+    prm.leave_subsection();
+    prm.leave_subsection();
+
+    if (Utilities::MPI::this_mpi_process(context.mpi_communicator) != 0)
+      insertion_points.clear();
+
+    prm.enter_subsection("Boundary conditions");
+    for (const auto &[id, boundary_name] : context.boundaries.names)
+      {
+        prm.enter_subsection(boundary_name);
+        const std::string type = prm.get("Particles");
+        prm.leave_subsection();
+        check_input(type != "unset",
+                    "Boundary '" + boundary_name + "' has no particle condition: set `Particles = "
+                    "wall|symmetry|outflow` in `subsection Boundary conditions / subsection " +
+                      boundary_name + "`.");
+        boundary_types[id] = type == "wall"     ? ParticleBoundary::wall :
+                             type == "symmetry" ? ParticleBoundary::symmetry :
+                                                  ParticleBoundary::outflow;
+      }
+    prm.leave_subsection();
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::initialize()
+  {
+    property_layout.freeze();
+    particle_handler.initialize(context.triangulation, context.mapping, property_layout.size());
+    particle_handler.signals.particle_lost.connect(
+      [this](const typename Particles::ParticleIterator<dim> &particle,
+             const typename Triangulation<dim>::active_cell_iterator &cell) {
+        on_particle_lost(particle, cell);
+      });
+    update_bounding_boxes();
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::update_bounding_boxes()
+  {
+    const auto local = GridTools::compute_mesh_predicate_bounding_box(
+      context.triangulation, IteratorFilters::LocallyOwnedCell());
+    global_bounding_boxes = Utilities::MPI::all_gather(context.mpi_communicator, local);
+
+    double h = std::numeric_limits<double>::max();
+    for (const auto &cell : context.triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        h = std::min(h, cell->minimum_vertex_distance());
+    minimum_cell_size = Utilities::MPI::min(h, context.mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::insert_from_root(
+    const std::vector<Point<dim>> &                                                  points,
+    const std::function<void(Particles::ParticleAccessor<dim> &, const unsigned int)> &init)
+  {
+    // deal.II 9.4.1 hangs in insert_global_particles() when only some ranks
+    // pass properties or ids, so only positions go through it (from rank 0,
+    // which numbers them next_free + index) and each rank fills in the rest.
+    const types::particle_index first = particle_handler.get_next_free_particle_index();
+    particle_handler.insert_global_particles(points, global_bounding_boxes);
+    for (auto &particle : particle_handler)
+      if (particle.get_id() >= first)
+        init(particle, particle.get_id() - first);
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::insert_initial_particles()
+  {
+    const unsigned long long n_wanted =
+      Utilities::MPI::sum<unsigned long long>(insertion_points.size(), context.mpi_communicator);
+    velocity_function->set_time(0);
+    const bool moving = motion == "prescribed velocity";
+    insert_from_root(insertion_points,
+                     [&](Particles::ParticleAccessor<dim> &particle, const unsigned int) {
+                       auto           props = particle.get_properties();
+                       Vector<double> v(dim);
+                       if (moving)
+                         velocity_function->vector_value(particle.get_location(), v);
+                       for (unsigned int d = 0; d < dim; ++d)
+                         props[velocity_index + d] = v[d];
+                       props[diameter_index] = diameter;
+                     });
+    const unsigned long long n_inserted = particle_handler.n_global_particles();
+    check_input(n_inserted == n_wanted,
+                std::to_string(n_wanted - n_inserted) + " of the " + std::to_string(n_wanted) +
+                  " insertion points of `subsection Particles / subsection Insertion` lie "
+                  "outside the mesh; move them inside.");
+    expected_count = n_inserted;
+    insertion_points.clear();
+  }
+
+
+
+  template <int dim>
+  double
+  ParticleSystem<dim>::maximum_time_step() const
+  {
+    if (motion != "prescribed velocity")
+      return std::numeric_limits<double>::max();
+    double v_max = 0;
+    for (const auto &particle : particle_handler)
+      {
+        const auto props = particle.get_properties();
+        double     v2    = 0;
+        for (unsigned int d = 0; d < dim; ++d)
+          v2 += props[velocity_index + d] * props[velocity_index + d];
+        v_max = std::max(v_max, std::sqrt(v2));
+      }
+    v_max = Utilities::MPI::max(v_max, context.mpi_communicator);
+    return v_max > 0 ? cfl * minimum_cell_size / v_max : std::numeric_limits<double>::max();
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::advance()
+  {
+    if (motion != "prescribed velocity")
+      return;
+    TimerOutput::Scope scope(context.timer, "particles: motion");
+    const double   dt    = context.time.dt;
+    const double   t_old = context.time.time - dt;
+    Vector<double> v(dim);
+    for (auto &particle : particle_handler)
+      {
+        const Point<dim> x = particle.get_location();
+        velocity_function->set_time(t_old);
+        velocity_function->vector_value(x, v);
+        Point<dim> midpoint = x;
+        for (unsigned int d = 0; d < dim; ++d)
+          midpoint[d] += 0.5 * dt * v[d];
+        velocity_function->set_time(t_old + 0.5 * dt);
+        velocity_function->vector_value(midpoint, v);
+        Point<dim> x_new = x;
+        auto       props = particle.get_properties();
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            x_new[d] += dt * v[d];
+            props[velocity_index + d] = v[d];
+          }
+        particle.set_location(x_new);
+      }
+    sort_and_account("motion");
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::on_particle_lost(
+    const typename Particles::ParticleIterator<dim> &         particle,
+    const typename Triangulation<dim>::active_cell_iterator &cell)
+  {
+    const Point<dim> x           = particle->get_location();
+    const Point<dim> cell_center = cell->center();
+    double           distance    = 0;
+    types::boundary_id crossed   = numbers::invalid_boundary_id;
+    for (const auto &face : cell->face_iterators())
+      if (face->at_boundary())
+        {
+          const double s = (x - face->center()) * face_normal<dim>(face, cell_center);
+          if (s > distance)
+            {
+              distance = s;
+              crossed  = face->boundary_id();
+            }
+        }
+
+    if (crossed != numbers::invalid_boundary_id)
+      {
+        if (boundary_types.at(crossed) == ParticleBoundary::outflow)
+          {
+            ++n_removed_now;
+            return;
+          }
+        std::ostringstream message;
+        message << "particle " << particle->get_id() << " at (" << x << ") crossed the "
+                << (boundary_types.at(crossed) == ParticleBoundary::wall ? "wall" : "symmetry")
+                << " boundary '" << context.boundaries.names.at(crossed) << "'";
+        leaks.push_back(message.str());
+        return;
+      }
+
+    // Inside the domain: deal.II lost it. Keep it for re-insertion.
+    stray_positions.push_back(x);
+    stray_ids.push_back(particle->get_id());
+    const auto props = particle->get_properties();
+    stray_properties.emplace_back(props.begin(), props.end());
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::sort_and_account(const std::string &what)
+  {
+    TimerOutput::Scope scope(context.timer, "particles: sort and account");
+    const unsigned long long n_before = expected_count;
+    particle_handler.sort_particles_into_subdomains_and_cells();
+    check_count(what, n_before);
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::check_count(const std::string &what, const unsigned long long n_before)
+  {
+    const MPI_Comm comm = context.mpi_communicator;
+
+    const unsigned int n_leaks = Utilities::MPI::sum<unsigned int>(leaks.size(), comm);
+    if (n_leaks > 0)
+      {
+        std::ostringstream message;
+        message << "At step " << context.time.step << " (t = " << context.time.time << " s), "
+                << n_leaks << " particle(s) left the domain through boundaries that do not "
+                << "remove particles during " << what << (leaks.empty() ? "" : "; first: " + leaks[0])
+                << ". Set `Particles = outflow` on that boundary, or fix the motion.";
+        throw RunError(message.str());
+      }
+
+    const unsigned long long n_stray =
+      Utilities::MPI::sum<unsigned long long>(stray_positions.size(), comm);
+    if (n_stray > 0)
+      {
+        // Rare: gather the strays on rank 0 and insert them from there with
+        // their ids and properties.
+        auto gather = [comm](const auto &local) {
+          auto all    = Utilities::MPI::gather(comm, local, 0);
+          auto joined = local;
+          joined.clear();
+          for (const auto &part : all)
+            joined.insert(joined.end(), part.begin(), part.end());
+          return Utilities::MPI::broadcast(comm, joined, 0);
+        };
+        auto positions  = gather(stray_positions);
+        const auto ids   = gather(stray_ids);
+        const auto props = gather(stray_properties);
+        if (Utilities::MPI::this_mpi_process(comm) != 0)
+          positions.clear();
+        insert_from_root(positions,
+                         [&](Particles::ParticleAccessor<dim> &particle, const unsigned int k) {
+                           particle.set_id(ids[k]);
+                           particle.set_properties(props[k]);
+                         });
+        n_reinserted += n_stray;
+        stray_positions.clear();
+        stray_properties.clear();
+        stray_ids.clear();
+      }
+
+    const unsigned long long removed = Utilities::MPI::sum(n_removed_now, comm);
+    n_removed_total += removed;
+    n_removed_now  = 0;
+    expected_count = n_before - removed;
+    const unsigned long long n_now = particle_handler.n_global_particles();
+    if (n_now != expected_count)
+      {
+        std::ostringstream message;
+        message << "At step " << context.time.step << " (t = " << context.time.time << " s), "
+                << (expected_count > n_now ? expected_count - n_now : n_now - expected_count)
+                << " particle(s) were " << (expected_count > n_now ? "lost" : "created")
+                << " during " << what << " (expected " << expected_count << ", found " << n_now
+                << "); none left through an outflow boundary. This is a bug: please report "
+                   "the scene.";
+        throw RunError(message.str());
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::prepare_for_mesh_change()
+  {
+    particle_handler.prepare_for_coarsening_and_refinement();
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::finish_mesh_change()
+  {
+    particle_handler.unpack_after_coarsening_and_refinement();
+    update_bounding_boxes();
+    check_count("mesh adaptation or repartition", expected_count);
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::prepare_for_serialization()
+  {
+    particle_handler.prepare_for_serialization();
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::deserialize()
+  {
+    particle_handler.deserialize();
+    update_bounding_boxes();
+    check_count("restart from a checkpoint", expected_count);
+  }
+
+
+
+  template <int dim>
+  std::string
+  ParticleSystem<dim>::save_state() const
+  {
+    std::ostringstream             out;
+    boost::archive::text_oarchive  archive(out);
+    archive << n_removed_total << n_reinserted << expected_count << pvd << particle_handler;
+    return out.str();
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::load_state(const std::string &state)
+  {
+    std::istringstream            in(state);
+    boost::archive::text_iarchive archive(in);
+    archive >> n_removed_total >> n_reinserted >> expected_count >> pvd >> particle_handler;
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::add_statistics(Statistics &statistics)
+  {
+    const MPI_Comm comm = context.mpi_communicator;
+    const double   pi   = numbers::PI;
+    double         sums[1 + dim] = {};
+    for (const auto &particle : particle_handler)
+      {
+        const auto   props = particle.get_properties();
+        const double d     = props[diameter_index];
+        const double mass  = density * pi * d * d * d / 6.;
+        double       v2    = 0;
+        for (unsigned int c = 0; c < dim; ++c)
+          v2 += props[velocity_index + c] * props[velocity_index + c];
+        sums[0] += 0.5 * mass * v2;
+        for (unsigned int c = 0; c < dim; ++c)
+          sums[1 + c] += particle.get_location()[c];
+      }
+    Utilities::MPI::sum(ArrayView<const double>(sums, 1 + dim), comm, ArrayView<double>(sums, 1 + dim));
+    const unsigned long long n = particle_handler.n_global_particles();
+    statistics.add_integer("particles", n);
+    statistics.add_integer("particles_removed", n_removed_total);
+    statistics.add_integer("particles_reinserted", n_reinserted);
+    statistics.add("particle_kinetic_energy", sums[0]);
+    const char *axis = "xyz";
+    for (unsigned int c = 0; c < dim; ++c)
+      statistics.add(std::string("particle_centroid_") + axis[c], n > 0 ? sums[1 + c] / n : 0.);
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::write_output(const unsigned int index)
+  {
+    Particles::DataOut<dim> data_out;
+    data_out.build_patches(particle_handler,
+                           property_layout.component_names(),
+                           property_layout.component_interpretations());
+    const std::string file = data_out.write_vtu_with_pvtu_record(
+      context.output_directory + "/", "particles", index, context.mpi_communicator, 5);
+    pvd.add(context.output_directory, "particles", context.time.time, file, context.mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  ParticleSystem<dim>::n_particles_in_cell_or_children(
+    const typename Triangulation<dim>::cell_iterator &cell,
+    const typename Triangulation<dim>::CellStatus     status) const
+  {
+    switch (status)
+      {
+        case Triangulation<dim>::CELL_PERSIST:
+        case Triangulation<dim>::CELL_REFINE:
+          return particle_handler.n_particles_in_cell(cell);
+        case Triangulation<dim>::CELL_COARSEN:
+          {
+            unsigned int n = 0;
+            for (const auto &child : cell->child_iterators())
+              n += particle_handler.n_particles_in_cell(child);
+            return n;
+          }
+        default:
+          return 0;
+      }
+  }
+
+  template class ParticleSystem<2>;
+  template class ParticleSystem<3>;
+} // namespace vofdem

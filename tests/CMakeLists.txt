@@ -1,0 +1,1 @@
+# Tests are added in tests/CMakeLists.txt below; see doc/testing.md.
