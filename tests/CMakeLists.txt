@@ -1,1 +1,153 @@
-# Tests are added in tests/CMakeLists.txt below; see doc/testing.md.
+# The ctest suite. Labels: `quick` (CI, a few minutes on 2 cores) and `long` (studies).
+# Helpers: vofdem_unit_test, vofdem_scene_test, vofdem_compare_test, vofdem_restart_test,
+# vofdem_error_test; see doc/extending.md. Tests print reduced scalars, never timings.
+
+find_program(NUMDIFF_EXECUTABLE numdiff REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+find_program(MPIEXEC_EXECUTABLE mpirun REQUIRED)
+
+set(VOFDEM_TEST_DRIVER ${CMAKE_CURRENT_SOURCE_DIR}/scripts/vofdem_test.py)
+set(VOFDEM_SOURCE_DIR ${CMAKE_SOURCE_DIR})
+
+# Configure every .prm.in so that tests can `include` the shipped scenes by absolute path.
+file(GLOB_RECURSE _prm_in CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.prm.in)
+foreach(_in ${_prm_in})
+  file(RELATIVE_PATH _rel ${CMAKE_CURRENT_SOURCE_DIR} ${_in})
+  string(REGEX REPLACE "\\.in$" "" _out ${_rel})
+  configure_file(${_in} ${CMAKE_CURRENT_BINARY_DIR}/${_out} @ONLY)
+endforeach()
+
+# The prm of a test: configured from .prm.in, or the file as it is.
+function(_vofdem_prm _var _prm)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_prm}.in)
+    set(${_var} ${CMAKE_CURRENT_BINARY_DIR}/${_prm} PARENT_SCOPE)
+  else()
+    set(${_var} ${CMAKE_CURRENT_SOURCE_DIR}/${_prm} PARENT_SCOPE)
+  endif()
+endfunction()
+
+function(_vofdem_labels _name _ranks _label)
+  set_tests_properties(${_name} PROPERTIES LABELS "${_label}" PROCESSORS ${_ranks})
+endfunction()
+
+# A unit test: tests/unit/NAME.cc, its output compared with NAME.output by numdiff.
+function(vofdem_unit_test NAME)
+  cmake_parse_arguments(T "" "RANKS;TOLERANCES;LABEL" "" ${ARGN})
+  if(NOT T_RANKS)
+    set(T_RANKS 1)
+  endif()
+  if(NOT T_TOLERANCES)
+    set(T_TOLERANCES "-r 1e-10 -a 1e-14")
+  endif()
+  if(NOT T_LABEL)
+    set(T_LABEL quick)
+  endif()
+  if(NOT TARGET unit_${NAME})
+    add_executable(unit_${NAME} ${CMAKE_CURRENT_SOURCE_DIR}/unit/${NAME}.cc)
+    target_link_libraries(unit_${NAME} vofdem_lib)
+    deal_ii_setup_target(unit_${NAME})
+  endif()
+  set(_test unit/${NAME})
+  set(_out ${CMAKE_CURRENT_BINARY_DIR}/unit/${NAME}.out)
+  set(_expected ${CMAKE_CURRENT_SOURCE_DIR}/unit/${NAME}.output)
+  if(T_RANKS GREATER 1)
+    set(_run "${MPIEXEC_EXECUTABLE} --oversubscribe -np ${T_RANKS} $<TARGET_FILE:unit_${NAME}>")
+    set(_test unit/${NAME}.mpirun=${T_RANKS})
+    set(_out ${CMAKE_CURRENT_BINARY_DIR}/unit/${NAME}.mpirun=${T_RANKS}.out)
+    set(_expected ${CMAKE_CURRENT_SOURCE_DIR}/unit/${NAME}.mpirun=${T_RANKS}.output)
+  else()
+    set(_run "$<TARGET_FILE:unit_${NAME}>")
+  endif()
+  add_test(NAME ${_test}
+    COMMAND sh -c "mkdir -p unit && cd unit && ${_run} > ${_out} && \
+if [ -n \"$VOFDEM_UPDATE_EXPECTED\" ]; then cp ${_out} ${_expected}; else \
+${NUMDIFF_EXECUTABLE} ${T_TOLERANCES} ${_expected} ${_out}; fi"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(${_test} PROPERTIES ENVIRONMENT
+    "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;DEAL_II_NUM_THREADS=1")
+  _vofdem_labels(${_test} ${T_RANKS} ${T_LABEL})
+endfunction()
+
+# A scene test: run PRM on RANKS ranks, compare statistics.csv (less IGNORE columns) with OUTPUT.
+function(vofdem_scene_test NAME)
+  cmake_parse_arguments(T "" "PRM;RANKS;OUTPUT;IGNORE;TOLERANCES;LABEL" "" ${ARGN})
+  if(NOT T_RANKS)
+    set(T_RANKS 1)
+  endif()
+  if(NOT T_TOLERANCES)
+    set(T_TOLERANCES "-r 1e-8 -a 1e-12")
+  endif()
+  if(NOT T_LABEL)
+    set(T_LABEL quick)
+  endif()
+  if(NOT T_IGNORE)
+    set(T_IGNORE wall_time)
+  endif()
+  _vofdem_prm(_prm ${T_PRM})
+  add_test(NAME ${NAME}
+    COMMAND ${Python3_EXECUTABLE} ${VOFDEM_TEST_DRIVER} run --vofdem $<TARGET_FILE:vofdem>
+      --prm ${_prm} --workdir ${CMAKE_CURRENT_BINARY_DIR}/work/${NAME} --ranks ${T_RANKS}
+      --expected ${CMAKE_CURRENT_SOURCE_DIR}/${T_OUTPUT} --ignore ${T_IGNORE}
+      --tolerances "${T_TOLERANCES}")
+  _vofdem_labels(${NAME} ${T_RANKS} ${T_LABEL})
+endfunction()
+
+# The same scene on RANKS_A and RANKS_B ranks must agree within TOLERANCES.
+function(vofdem_compare_test NAME)
+  cmake_parse_arguments(T "" "PRM;RANKS_A;RANKS_B;IGNORE;TOLERANCES;LABEL" "" ${ARGN})
+  if(NOT T_TOLERANCES)
+    set(T_TOLERANCES "-r 1e-8 -a 1e-12")
+  endif()
+  if(NOT T_LABEL)
+    set(T_LABEL quick)
+  endif()
+  if(NOT T_IGNORE)
+    set(T_IGNORE wall_time)
+  endif()
+  _vofdem_prm(_prm ${T_PRM})
+  add_test(NAME ${NAME}
+    COMMAND ${Python3_EXECUTABLE} ${VOFDEM_TEST_DRIVER} compare --vofdem $<TARGET_FILE:vofdem>
+      --prm ${_prm} --workdir ${CMAKE_CURRENT_BINARY_DIR}/work/${NAME}
+      --ranks ${T_RANKS_A} --ranks-b ${T_RANKS_B} --ignore ${T_IGNORE} --tolerances "${T_TOLERANCES}")
+  _vofdem_labels(${NAME} ${T_RANKS_B} ${T_LABEL})
+endfunction()
+
+# Unbroken run = run stopped after SPLIT_STEP steps and resumed, bit for bit (wall time aside).
+function(vofdem_restart_test NAME)
+  cmake_parse_arguments(T "" "PRM;RANKS;SPLIT_STEP;LABEL" "" ${ARGN})
+  if(NOT T_LABEL)
+    set(T_LABEL quick)
+  endif()
+  _vofdem_prm(_prm ${T_PRM})
+  add_test(NAME ${NAME}
+    COMMAND ${Python3_EXECUTABLE} ${VOFDEM_TEST_DRIVER} restart --vofdem $<TARGET_FILE:vofdem>
+      --prm ${_prm} --workdir ${CMAKE_CURRENT_BINARY_DIR}/work/${NAME} --ranks ${T_RANKS}
+      --split-step ${T_SPLIT_STEP})
+  _vofdem_labels(${NAME} ${T_RANKS} ${T_LABEL})
+endfunction()
+
+# A scene that must fail with EXIT_CODE and print each MESSAGE on stderr.
+function(vofdem_error_test NAME)
+  cmake_parse_arguments(T "" "PRM;RANKS;EXIT_CODE" "MESSAGE;TOUCH" ${ARGN})
+  if(NOT T_RANKS)
+    set(T_RANKS 1)
+  endif()
+  if(NOT T_EXIT_CODE)
+    set(T_EXIT_CODE 1)
+  endif()
+  _vofdem_prm(_prm ${T_PRM})
+  set(_args)
+  foreach(_m ${T_MESSAGE})
+    list(APPEND _args --message "${_m}")
+  endforeach()
+  foreach(_t ${T_TOUCH})
+    list(APPEND _args --touch "${_t}")
+  endforeach()
+  add_test(NAME ${NAME}
+    COMMAND ${Python3_EXECUTABLE} ${VOFDEM_TEST_DRIVER} error --vofdem $<TARGET_FILE:vofdem>
+      --prm ${_prm} --workdir ${CMAKE_CURRENT_BINARY_DIR}/work/${NAME} --ranks ${T_RANKS}
+      --exit-code ${T_EXIT_CODE} ${_args})
+  _vofdem_labels(${NAME} ${T_RANKS} quick)
+endfunction()
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/tests.cmake)

@@ -27,9 +27,13 @@ namespace vofdem
                       "0",
                       Patterns::Integer(0, 20),
                       "Adaptation cycles on the initial state before the first step.");
-    prm.declare_entry("Minimum level", "0", Patterns::Integer(0, 30),
+    prm.declare_entry("Minimum level",
+                      "0",
+                      Patterns::Integer(0, 30),
                       "No cell is coarsened below this refinement level.");
-    prm.declare_entry("Maximum level", "10", Patterns::Integer(0, 30),
+    prm.declare_entry("Maximum level",
+                      "10",
+                      Patterns::Integer(0, 30),
                       "No cell is refined beyond this refinement level.");
     prm.declare_entry("Strategy",
                       "fixed number",
@@ -46,7 +50,8 @@ namespace vofdem
     prm.declare_entry("Coarsen threshold", "0.1", Patterns::Double(0.), "See `Strategy`.");
     prm.declare_entry("Indicators",
                       "",
-                      Patterns::MultipleSelection(RefinementIndicatorRegistry<dim>::instance().pattern()),
+                      Patterns::MultipleSelection(
+                        RefinementIndicatorRegistry<dim>::instance().pattern()),
                       "Comma-separated refinement indicators, each normalised to a "
                       "maximum of 1 and summed. " +
                         RefinementIndicatorRegistry<dim>::instance().documentation());
@@ -125,11 +130,15 @@ namespace vofdem
       }
 
     if (strategy == "fixed number")
-      parallel::distributed::GridRefinement::refine_and_coarsen_fixed_number(
-        tria, combined, refine_fraction, coarsen_fraction);
+      parallel::distributed::GridRefinement::refine_and_coarsen_fixed_number(tria,
+                                                                             combined,
+                                                                             refine_fraction,
+                                                                             coarsen_fraction);
     else if (strategy == "fixed fraction")
-      parallel::distributed::GridRefinement::refine_and_coarsen_fixed_fraction(
-        tria, combined, refine_fraction, coarsen_fraction);
+      parallel::distributed::GridRefinement::refine_and_coarsen_fixed_fraction(tria,
+                                                                               combined,
+                                                                               refine_fraction,
+                                                                               coarsen_fraction);
     else
       for (const auto &cell : tria.active_cell_iterators())
         if (cell->is_locally_owned())

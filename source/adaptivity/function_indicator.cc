@@ -26,7 +26,8 @@ namespace vofdem
     parse_parameters(ParameterHandler &prm) override
     {
       prm.enter_subsection("Function indicator");
-      function = parse_function<dim>(prm, 1, "subsection Adaptivity / subsection Function indicator");
+      function =
+        parse_function<dim>(prm, 1, "subsection Adaptivity / subsection Function indicator");
       prm.leave_subsection();
     }
 

@@ -12,14 +12,13 @@ namespace vofdem
 {
   void
   declare_function(dealii::ParameterHandler &prm,
-                   const std::string &       default_expression,
-                   const std::string &       documentation)
+                   const std::string        &default_expression,
+                   const std::string        &documentation)
   {
     prm.declare_entry("Function expression",
                       default_expression,
                       dealii::Patterns::Anything(),
-                      documentation +
-                        " Variables x, y (, z) and t; components separated by ';'.");
+                      documentation + " Variables x, y (, z) and t; components separated by ';'.");
     prm.declare_entry("Function constants",
                       "",
                       dealii::Patterns::Anything(),
@@ -32,9 +31,9 @@ namespace vofdem
   std::unique_ptr<dealii::FunctionParser<dim>>
   parse_function(dealii::ParameterHandler &prm,
                  const unsigned int        n_components,
-                 const std::string &       where)
+                 const std::string        &where)
   {
-    const std::string expression = prm.get("Function expression");
+    const std::string             expression = prm.get("Function expression");
     std::map<std::string, double> constants{{"pi", M_PI}};
     for (const auto &item : split_and_trim(prm.get("Function constants"), ','))
       {

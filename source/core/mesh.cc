@@ -36,11 +36,11 @@ namespace vofdem
     /** Vertices and cells of one structured block, mapped from [0,1]^2. */
     template <typename PointFunction>
     void
-    add_block(const unsigned int          n_s,
-              const unsigned int          n_r,
-              const PointFunction &       point,
-              std::vector<Point<2>> &     vertices,
-              std::vector<CellData<2>> &  cells)
+    add_block(const unsigned int        n_s,
+              const unsigned int        n_r,
+              const PointFunction      &point,
+              std::vector<Point<2>>    &vertices,
+              std::vector<CellData<2>> &cells)
     {
       const unsigned int first = vertices.size();
       for (unsigned int j = 0; j <= n_r; ++j)
@@ -76,9 +76,9 @@ namespace vofdem
       const double b  = 2 * R;
       const double xc = p.inlet_length + R;
       const double xa = xc - b, xb = xc + b;
-      const double L  = p.inlet_length + 2 * R + p.outlet_length;
-      const double H  = p.channel_height;
-      const double h  = p.coarse_cell_size;
+      const double L = p.inlet_length + 2 * R + p.outlet_length;
+      const double H = p.channel_height;
+      const double h = p.coarse_cell_size;
 
       const unsigned int k   = cells_for(b, h);
       const unsigned int m   = cells_for(H - b, h);
@@ -88,11 +88,12 @@ namespace vofdem
 
       std::vector<Point<2>>    vertices;
       std::vector<CellData<2>> cells;
-      const auto rectangle = [](const double x0, const double x1, const double y0, const double y1) {
-        return [=](const double s, const double r) {
-          return Point<2>(x0 + s * (x1 - x0), y0 + r * (y1 - y0));
+      const auto               rectangle =
+        [](const double x0, const double x1, const double y0, const double y1) {
+          return [=](const double s, const double r) {
+            return Point<2>(x0 + s * (x1 - x0), y0 + r * (y1 - y0));
+          };
         };
-      };
       add_block(n_u, k, rectangle(0, xa, 0, b), vertices, cells);
       add_block(n_u, m, rectangle(0, xa, b, H), vertices, cells);
       add_block(2 * k, m, rectangle(xa, xb, b, H), vertices, cells);
@@ -128,6 +129,10 @@ namespace vofdem
       SubCellData               subcell_data;
       std::vector<unsigned int> considered;
       GridTools::delete_duplicated_vertices(vertices, cells, subcell_data, considered, 1e-9 * L);
+      // The blocks are assembled independently: orient the cells consistently
+      // (deal.II needs it for neighbour relations across block seams).
+      GridTools::invert_all_negative_measure_cells(vertices, cells);
+      GridTools::consistently_order_cells(cells);
       tria.create_triangulation(vertices, cells, subcell_data);
     }
 
@@ -136,11 +141,11 @@ namespace vofdem
     void
     set_weir_ids(Triangulation<dim> &tria, const MeshParameters &p)
     {
-      const unsigned int up = dim - 1; // the vertical axis
-      const double       R  = p.weir_height;
-      const double       xc = p.inlet_length + R;
-      const double       L  = p.inlet_length + 2 * R + p.outlet_length;
-      const double       H  = p.channel_height;
+      const unsigned int up  = dim - 1; // the vertical axis
+      const double       R   = p.weir_height;
+      const double       xc  = p.inlet_length + R;
+      const double       L   = p.inlet_length + 2 * R + p.outlet_length;
+      const double       H   = p.channel_height;
       const double       tol = 1e-9 * L;
       for (const auto &cell : tria.active_cell_iterators())
         {
@@ -152,7 +157,7 @@ namespace vofdem
         for (const auto &face : cell->face_iterators())
           if (face->at_boundary())
             {
-              const Point<dim> f = face->center();
+              const Point<dim>   f = face->center();
               types::boundary_id id;
               if (std::abs(f[0]) < tol)
                 id = inlet;
@@ -178,7 +183,8 @@ namespace vofdem
     {
       weir_coarse_mesh_2d(p, tria);
       set_weir_ids(tria, p);
-      tria.set_manifold(weir_manifold_id, PolarManifold<2>(Point<2>(p.inlet_length + p.weir_height, 0)));
+      tria.set_manifold(weir_manifold_id,
+                        PolarManifold<2>(Point<2>(p.inlet_length + p.weir_height, 0)));
       TransfiniteInterpolationManifold<2> tfi;
       tfi.initialize(tria);
       tria.set_manifold(tfi_manifold_id, tfi);
@@ -189,14 +195,17 @@ namespace vofdem
     {
       Triangulation<2> plane;
       weir_coarse_mesh_2d(p, plane);
-      Triangulation<3> extruded;
+      Triangulation<3>   extruded;
       const unsigned int layers = cells_for(p.width, p.coarse_cell_size);
       GridGenerator::extrude_triangulation(plane, layers + 1, p.width, extruded);
       // (x, y, z) -> (x, w/2 - z, y): a proper rotation, so that z is vertical
       // and the slice is centred on y = 0.
       const double w = p.width;
-      GridTools::transform([w](const Point<3> &q) { return Point<3>(q[0], 0.5 * w - q[2], q[1]); },
-                           extruded);
+      GridTools::transform(
+        [w](const Point<3> &q) {
+          return Point<3>(q[0], 0.5 * w - q[2], q[1]);
+        },
+        extruded);
       tria.copy_triangulation(extruded);
       set_weir_ids(tria, p);
       tria.set_manifold(weir_manifold_id,
@@ -222,8 +231,11 @@ namespace vofdem
         }
       else if (type == "weir")
         {
-          names = {{inlet, "inlet"}, {outlet, "outlet"}, {bottom, "bottom"},
-                   {weir, "weir"},   {atmosphere, "atmosphere"}};
+          names = {{inlet, "inlet"},
+                   {outlet, "outlet"},
+                   {bottom, "bottom"},
+                   {weir, "weir"},
+                   {atmosphere, "atmosphere"}};
           if (dim == 3)
             names[sides] = "sides";
         }
@@ -286,29 +298,46 @@ namespace vofdem
                       "`xmin: inlet, 1: outlet`. Each name gets a subsection in "
                       "`subsection Boundary conditions`.");
     prm.enter_subsection("Box");
-    prm.declare_entry("Lower corner", "0, 0, 0", Patterns::Anything(),
+    prm.declare_entry("Lower corner",
+                      "0, 0, 0",
+                      Patterns::Anything(),
                       "Lowest corner (m), dim comma-separated coordinates.");
-    prm.declare_entry("Upper corner", "1, 1, 1", Patterns::Anything(),
+    prm.declare_entry("Upper corner",
+                      "1, 1, 1",
+                      Patterns::Anything(),
                       "Highest corner (m), dim comma-separated coordinates.");
-    prm.declare_entry("Subdivisions", "1, 1, 1", Patterns::Anything(),
+    prm.declare_entry("Subdivisions",
+                      "1, 1, 1",
+                      Patterns::Anything(),
                       "Coarse cells per direction, dim comma-separated integers.");
     prm.leave_subsection();
     prm.enter_subsection("Weir");
-    prm.declare_entry("Inlet length", "0.5", Patterns::Double(0.),
+    prm.declare_entry("Inlet length",
+                      "0.5",
+                      Patterns::Double(0.),
                       "Distance from the inlet to the foot of the weir (m) [seed Table 2].");
-    prm.declare_entry("Outlet length", "1.0", Patterns::Double(0.),
+    prm.declare_entry("Outlet length",
+                      "1.0",
+                      Patterns::Double(0.),
                       "Distance from the downstream foot of the weir to the outlet (m).");
-    prm.declare_entry("Weir height", "0.095", Patterns::Double(0.),
+    prm.declare_entry("Weir height",
+                      "0.095",
+                      Patterns::Double(0.),
                       "Radius = height of the half-cylinder weir (m).");
-    prm.declare_entry("Channel height", "0.342", Patterns::Double(0.),
-                      "Height of the domain (m).");
-    prm.declare_entry("Width", "0.04", Patterns::Double(0.),
+    prm.declare_entry("Channel height", "0.342", Patterns::Double(0.), "Height of the domain (m).");
+    prm.declare_entry("Width",
+                      "0.04",
+                      Patterns::Double(0.),
                       "Width of the 3D slice (m), centred on y = 0; unused in 2D.");
-    prm.declare_entry("Coarse cell size", "0.095", Patterns::Double(0.),
+    prm.declare_entry("Coarse cell size",
+                      "0.095",
+                      Patterns::Double(0.),
                       "Target size of the coarse cells (m); refinement halves it.");
     prm.leave_subsection();
     prm.enter_subsection("Gmsh");
-    prm.declare_entry("File name", "", Patterns::Anything(),
+    prm.declare_entry("File name",
+                      "",
+                      Patterns::Anything(),
                       "The .msh file, relative to the working directory.");
     prm.leave_subsection();
     prm.leave_subsection();
@@ -324,8 +353,8 @@ namespace vofdem
     initial_refinement = prm.get_integer("Initial global refinement");
     boundary_names     = prm.get("Boundary names");
     prm.enter_subsection("Box");
-    lower = get_double_list(prm, "Lower corner");
-    upper = get_double_list(prm, "Upper corner");
+    lower                 = get_double_list(prm, "Lower corner");
+    upper                 = get_double_list(prm, "Upper corner");
     std::vector<double> n = get_double_list(prm, "Subdivisions");
     prm.leave_subsection();
     prm.enter_subsection("Weir");
@@ -344,9 +373,10 @@ namespace vofdem
     if (type == "box")
       {
         const std::string where = "subsection Mesh / subsection Box";
-        for (const auto &[name, list] : {std::pair<std::string, std::size_t>{"Lower corner", lower.size()},
-                                         {"Upper corner", upper.size()},
-                                         {"Subdivisions", n.size()}})
+        for (const auto &[name, list] :
+             {std::pair<std::string, std::size_t>{"Lower corner", lower.size()},
+              {"Upper corner", upper.size()},
+              {"Subdivisions", n.size()}})
           check_input(list >= dim,
                       "`" + name + "` in `" + where + "` needs " + std::to_string(dim) +
                         " comma-separated values for a " + std::to_string(dim) + "D scene.");
@@ -378,8 +408,9 @@ namespace vofdem
                     "`Type = gmsh` in `subsection Mesh` needs `File name` in `subsection Gmsh`.");
         std::ifstream f(file_name);
         check_input(static_cast<bool>(f),
-                    "Mesh file '" + file_name + "' (`File name` in `subsection Mesh / subsection "
-                    "Gmsh`) cannot be opened; the path is relative to the working directory.");
+                    "Mesh file '" + file_name +
+                      "' (`File name` in `subsection Mesh / subsection "
+                      "Gmsh`) cannot be opened; the path is relative to the working directory.");
       }
   }
 
@@ -389,7 +420,7 @@ namespace vofdem
   MeshParameters::boundary_info(const unsigned int dim) const
   {
     BoundaryInfo info;
-    info.names = default_names(type, dim);
+    info.names          = default_names(type, dim);
     const auto defaults = info.names;
     for (const auto &pair : split_and_trim(boundary_names, ','))
       {
@@ -431,8 +462,8 @@ namespace vofdem
   template <int dim>
   void
   create_coarse_mesh(parallel::distributed::Triangulation<dim, dim> &tria,
-                     const MeshParameters &                         p,
-                     const BoundaryInfo &                           info)
+                     const MeshParameters                           &p,
+                     const BoundaryInfo                             &info)
   {
     if (p.type == "box")
       {
@@ -470,9 +501,8 @@ namespace vofdem
           present.insert(face->boundary_id());
     for (const auto id : present)
       check_input(info.names.count(id) == 1,
-                  "The mesh has boundary id " + std::to_string(id) +
-                    " without a name: add `" + std::to_string(id) +
-                    ": <name>` to `Boundary names` in `subsection Mesh`.");
+                  "The mesh has boundary id " + std::to_string(id) + " without a name: add `" +
+                    std::to_string(id) + ": <name>` to `Boundary names` in `subsection Mesh`.");
     for (const auto &[id, name] : info.names)
       check_input(present.count(id) == 1,
                   "`Boundary names` in `subsection Mesh` names boundary id " + std::to_string(id) +

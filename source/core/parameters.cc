@@ -52,7 +52,7 @@ namespace vofdem
   SimulationControlParameters::parse_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Simulation control");
-    method = prm.get("Method") == "steady" ? Method::steady : Method::transient;
+    method         = prm.get("Method") == "steady" ? Method::steady : Method::transient;
     time_step      = get_positive(prm, "Time step", "subsection Simulation control");
     end_time       = prm.get_double("End time");
     maximum_steps  = prm.get_integer("Maximum number of steps");
@@ -69,8 +69,7 @@ namespace vofdem
     prm.enter_subsection("Output");
     prm.declare_entry("Directory",
                       "output",
-                      dealii::Patterns::FileName(
-                        dealii::Patterns::FileName::output),
+                      dealii::Patterns::FileName(dealii::Patterns::FileName::output),
                       "Folder for everything the run writes (statistics.csv, "
                       "fields, particles, checkpoints), relative to the working "
                       "directory. It is created if missing.");
@@ -130,10 +129,7 @@ namespace vofdem
                       Double(0.),
                       "Write a checkpoint when this many minutes of wall time "
                       "have passed since the last one (0: never by wall time).");
-    prm.declare_entry("At end",
-                      "true",
-                      Bool(),
-                      "Write a checkpoint when the run ends.");
+    prm.declare_entry("At end", "true", Bool(), "Write a checkpoint when the run ends.");
     prm.declare_entry("Resume",
                       "false",
                       Bool(),
@@ -215,8 +211,7 @@ namespace vofdem
           {
             used = 0;
           }
-        check_input(used == item.size(),
-                    "`" + entry + "`: '" + item + "' is not a number");
+        check_input(used == item.size(), "`" + entry + "`: '" + item + "' is not a number");
         result.push_back(value);
       }
     return result;
@@ -230,10 +225,9 @@ namespace vofdem
   {
     const auto values = get_double_list(prm, entry);
     check_input(values.size() == dim,
-                "`" + entry + "` in `" + where + "` has " +
-                  std::to_string(values.size()) + " numbers, but the scene is " +
-                  std::to_string(dim) + "D: give " + std::to_string(dim) +
-                  " comma-separated coordinates.");
+                "`" + entry + "` in `" + where + "` has " + std::to_string(values.size()) +
+                  " numbers, but the scene is " + std::to_string(dim) + "D: give " +
+                  std::to_string(dim) + " comma-separated coordinates.");
     dealii::Point<dim> p;
     for (unsigned int d = 0; d < dim; ++d)
       p[d] = values[d];

@@ -89,7 +89,7 @@ namespace vofdem
 
 
   void
-  declare_scene_parameters(ParameterHandler &              prm,
+  declare_scene_parameters(ParameterHandler               &prm,
                            const unsigned int              dim,
                            const std::vector<std::string> &boundary_names)
   {
@@ -106,8 +106,7 @@ namespace vofdem
   {
     {
       std::ifstream file(filename);
-      check_input(static_cast<bool>(file),
-                  "Cannot open the scene file '" + filename + "'.");
+      check_input(static_cast<bool>(file), "Cannot open the scene file '" + filename + "'.");
     }
 
     // Pass 1: dimension and mesh, to know the boundary names.

@@ -78,13 +78,19 @@ namespace vofdem
                       Patterns::Integer(0),
                       "Repartition the mesh among the MPI ranks every this many steps "
                       "(0: only when the mesh is adapted).");
-    prm.declare_entry("Cell weight", "100", Patterns::Integer(1),
+    prm.declare_entry("Cell weight",
+                      "100",
+                      Patterns::Integer(1),
                       "Work of a cell, relative to `Particle weight`.");
-    prm.declare_entry("Particle weight", "10", Patterns::Integer(0),
+    prm.declare_entry("Particle weight",
+                      "10",
+                      Patterns::Integer(0),
                       "Work of a particle in a cell, relative to `Cell weight`.");
     prm.leave_subsection();
     prm.enter_subsection("Mesh");
-    prm.declare_entry("Mapping degree", "1", Patterns::Integer(1, 4),
+    prm.declare_entry("Mapping degree",
+                      "1",
+                      Patterns::Integer(1, 4),
                       "Polynomial degree of the mapping (2 follows curved boundaries "
                       "inside cells).");
     prm.leave_subsection();
@@ -94,17 +100,18 @@ namespace vofdem
 
   template <int dim>
   Simulation<dim>::Simulation(ParameterHandler &prm, const MPI_Comm comm)
-    : mpi_communicator(comm)
-    , pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0)
-    , timer(comm, pcout, TimerOutput::never, TimerOutput::wall_times)
-    // Mesh reconstruction after repartitioning keeps the cell order
-    // reproducible across checkpoint/resume. No deal.II smoothing: p4est
-    // enforces the 2:1 balance itself, and local smoothing near partition
-    // boundaries would make the mesh depend on the number of ranks.
-    , triangulation(comm,
-                    Triangulation<dim>::none,
-                    parallel::distributed::Triangulation<dim>::mesh_reconstruction_after_repartitioning)
-    , statistics(comm)
+      : mpi_communicator(comm)
+      , pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0)
+      , timer(comm, pcout, TimerOutput::never, TimerOutput::wall_times)
+      // Mesh reconstruction after repartitioning keeps the cell order
+      // reproducible across checkpoint/resume. No deal.II smoothing: p4est
+      // enforces the 2:1 balance itself, and local smoothing near partition
+      // boundaries would make the mesh depend on the number of ranks.
+      , triangulation(
+          comm,
+          Triangulation<dim>::none,
+          parallel::distributed::Triangulation<dim>::mesh_reconstruction_after_repartitioning)
+      , statistics(comm)
   {
     control.parse_parameters(prm);
     output.parse_parameters(prm);
@@ -203,7 +210,7 @@ namespace vofdem
               }
           }
       }
-    ok = Utilities::MPI::broadcast(mpi_communicator, ok, 0);
+    ok      = Utilities::MPI::broadcast(mpi_communicator, ok, 0);
     problem = Utilities::MPI::broadcast(mpi_communicator, problem, 0);
     check_input(ok == 1, problem);
   }
@@ -249,7 +256,8 @@ namespace vofdem
         triangulation.signals.weight.connect(
           [this](const typename Triangulation<dim>::cell_iterator &cell,
                  const typename Triangulation<dim>::CellStatus     status) -> unsigned int {
-            return cell_weight + particle_weight * particles->n_particles_in_cell_or_children(cell, status);
+            return cell_weight +
+                   particle_weight * particles->n_particles_in_cell_or_children(cell, status);
           });
       }
 
@@ -323,8 +331,8 @@ namespace vofdem
     if (!bad.empty())
       {
         std::ostringstream message;
-        message << "The run diverged at step " << time.step << " (t = " << time.time
-                << " s): `" << bad << "` is not finite. The last good checkpoint, if any, is "
+        message << "The run diverged at step " << time.step << " (t = " << time.time << " s): `"
+                << bad << "` is not finite. The last good checkpoint, if any, is "
                 << "kept in '" << output.directory << "' (resume with `Resume = true` after "
                 << "reducing `Time step` in `subsection Simulation control`).";
         throw RunError(message.str());
@@ -362,8 +370,11 @@ namespace vofdem
 
         if (output.format == "vtu")
           {
-            const std::string file = data_out.write_vtu_with_pvtu_record(
-              output.directory + "/", "fields", output_index, mpi_communicator, 5);
+            const std::string file = data_out.write_vtu_with_pvtu_record(output.directory + "/",
+                                                                         "fields",
+                                                                         output_index,
+                                                                         mpi_communicator,
+                                                                         5);
             field_pvd.add(output.directory, "fields", time.time, file, mpi_communicator);
           }
         else
@@ -372,8 +383,11 @@ namespace vofdem
             data_out.write_filtered_data(filter);
             const std::string h5 = "fields-" + Utilities::int_to_string(output_index, 5) + ".h5";
             data_out.write_hdf5_parallel(filter, output.directory + "/" + h5, mpi_communicator);
-            xdmf_entries.push_back(data_out.create_xdmf_entry(filter, h5, time.time, mpi_communicator));
-            data_out.write_xdmf_file(xdmf_entries, output.directory + "/fields.xdmf", mpi_communicator);
+            xdmf_entries.push_back(
+              data_out.create_xdmf_entry(filter, h5, time.time, mpi_communicator));
+            data_out.write_xdmf_file(xdmf_entries,
+                                     output.directory + "/fields.xdmf",
+                                     mpi_communicator);
           }
       }
     if (output.write_particles)
@@ -389,9 +403,10 @@ namespace vofdem
   Simulation<dim>::write_checkpoint()
   {
     TimerOutput::Scope scope(timer, "checkpoint");
-    checkpoint_slot     = 1 - checkpoint_slot;
-    const fs::path dir  = fs::path(output.directory) / ("checkpoint-" + std::to_string(checkpoint_slot));
-    const bool     root = Utilities::MPI::this_mpi_process(mpi_communicator) == 0;
+    checkpoint_slot = 1 - checkpoint_slot;
+    const fs::path dir =
+      fs::path(output.directory) / ("checkpoint-" + std::to_string(checkpoint_slot));
+    const bool root = Utilities::MPI::this_mpi_process(mpi_communicator) == 0;
     if (root)
       {
         fs::remove_all(dir);
@@ -410,7 +425,7 @@ namespace vofdem
       {
         std::ofstream                 file(dir / "metadata");
         boost::archive::text_oarchive archive(file);
-        const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(mpi_communicator);
+        const unsigned int            n_ranks = Utilities::MPI::n_mpi_processes(mpi_communicator);
         archive << n_ranks << time << output_index << last_output_step << field_pvd << xdmf_entries
                 << progress_decile << states;
       }
@@ -482,13 +497,13 @@ namespace vofdem
   {
     if (Utilities::MPI::this_mpi_process(mpi_communicator) != 0 || last_progress_step == time.step)
       return;
-    const double elapsed  = wall_time();
-    const double fraction = control.end_time > 0 ? time.time / control.end_time : 1.;
-    const double eta      = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
+    const double       elapsed  = wall_time();
+    const double       fraction = control.end_time > 0 ? time.time / control.end_time : 1.;
+    const double       eta      = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
     std::ostringstream line;
-    line << "step " << time.step << "  t = " << std::setprecision(6) << time.time << " s  dt = "
-         << std::setprecision(3) << time.dt << " s  wall " << format_seconds(elapsed) << "  ETA "
-         << format_seconds(eta);
+    line << "step " << time.step << "  t = " << std::setprecision(6) << time.time
+         << " s  dt = " << std::setprecision(3) << time.dt << " s  wall " << format_seconds(elapsed)
+         << "  ETA " << format_seconds(eta);
 
     if (control.progress_every > 0)
       {
@@ -578,8 +593,8 @@ namespace vofdem
 
         const bool by_steps = checkpoint.frequency > 0 && time.step % checkpoint.frequency == 0;
         const bool by_wall  = checkpoint.wall_minutes > 0 &&
-                             Utilities::MPI::max(wall_time() - last_checkpoint_wall, mpi_communicator) >=
-                               60 * checkpoint.wall_minutes;
+                             Utilities::MPI::max(wall_time() - last_checkpoint_wall,
+                                                 mpi_communicator) >= 60 * checkpoint.wall_minutes;
         if (by_steps || by_wall)
           write_checkpoint();
         print_progress(false);

@@ -34,7 +34,7 @@ namespace vofdem
 
 
   Statistics::Statistics(const MPI_Comm comm)
-    : comm(comm)
+      : comm(comm)
   {}
 
 
@@ -86,14 +86,10 @@ namespace vofdem
 
 
   void
-  Statistics::add_formatted(const std::string &column,
-                            const std::string &text,
-                            const double       value)
+  Statistics::add_formatted(const std::string &column, const std::string &text, const double value)
   {
-    if (std::find(row_columns.begin(), row_columns.end(), column) !=
-        row_columns.end())
-      throw RunError("statistics column '" + column +
-                     "' was added twice in one row (a bug)");
+    if (std::find(row_columns.begin(), row_columns.end(), column) != row_columns.end())
+      throw RunError("statistics column '" + column + "' was added twice in one row (a bug)");
     row_columns.push_back(column);
     row_texts.push_back(text);
     row_values.push_back(value);
@@ -148,10 +144,9 @@ namespace vofdem
       {
         columns = row_columns;
         if (!header_from_file.empty() && header_from_file != columns)
-          throw InputError(
-            "Resume: the columns of " + filename +
-            " differ from those this scene writes; the scene file was changed "
-            "since the checkpoint. Resume with the same scene.");
+          throw InputError("Resume: the columns of " + filename +
+                           " differ from those this scene writes; the scene file was changed "
+                           "since the checkpoint. Resume with the same scene.");
       }
     else if (row_columns != columns)
       throw RunError("statistics: a row has other columns than the header (a bug)");

@@ -6,11 +6,12 @@
 
 #include <deal.II/fe/mapping.h>
 
-#include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/filtered_iterator.h>
+#include <deal.II/grid/grid_tools.h>
 
 #include <deal.II/particles/data_out.h>
 
+#include <vofdem/core/exact_sum.h>
 #include <vofdem/core/function.h>
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/mesh.h>
@@ -37,7 +38,8 @@ namespace vofdem
     /** Outward normal of a boundary face, unnormalised, from its vertices. */
     template <int dim>
     Tensor<1, dim>
-    face_normal(const typename Triangulation<dim>::face_iterator &face, const Point<dim> &cell_center)
+    face_normal(const typename Triangulation<dim>::face_iterator &face,
+                const Point<dim>                                 &cell_center)
     {
       Tensor<1, dim> n;
       if constexpr (dim == 2)
@@ -85,13 +87,19 @@ namespace vofdem
                       "`Number per direction` lattice filling the box between "
                       "`Lower corner` and `Upper corner`, moved by a random "
                       "`Jitter` (fraction of the spacing).");
-    prm.declare_entry("Positions", "", Patterns::Anything(),
+    prm.declare_entry("Positions",
+                      "",
+                      Patterns::Anything(),
                       "Points separated by ';', coordinates by ','.");
     prm.declare_entry("Lower corner", "0, 0, 0", Patterns::Anything(), "Lattice box (m).");
     prm.declare_entry("Upper corner", "1, 1, 1", Patterns::Anything(), "Lattice box (m).");
-    prm.declare_entry("Number per direction", "1, 1, 1", Patterns::Anything(),
+    prm.declare_entry("Number per direction",
+                      "1, 1, 1",
+                      Patterns::Anything(),
                       "Lattice points per direction, dim integers.");
-    prm.declare_entry("Jitter", "0", Patterns::Double(0., 1.),
+    prm.declare_entry("Jitter",
+                      "0",
+                      Patterns::Double(0., 1.),
                       "Random displacement of lattice points, as a fraction of the spacing.");
     prm.leave_subsection();
     prm.leave_subsection();
@@ -128,7 +136,7 @@ namespace vofdem
 
   template <int dim>
   ParticleSystem<dim>::ParticleSystem(const SimulationContext<dim> &context)
-    : context(context)
+      : context(context)
   {
     velocity_index = property_layout.add("velocity", dim, true);
     diameter_index = property_layout.add("diameter", 1, false);
@@ -149,7 +157,7 @@ namespace vofdem
     velocity_function = parse_function<dim>(prm, dim, where_particles + " / subsection Velocity");
     prm.leave_subsection();
     prm.enter_subsection("Insertion");
-    insertion_method = prm.get("Method");
+    insertion_method        = prm.get("Method");
     const std::string where = where_particles + " / subsection Insertion";
     insertion_points.clear();
     if (insertion_method == "list")
@@ -172,10 +180,10 @@ namespace vofdem
       }
     else if (insertion_method == "lattice")
       {
-        const Point<dim>  lower = get_point<dim>(prm, "Lower corner", where);
-        const Point<dim>  upper = get_point<dim>(prm, "Upper corner", where);
-        const Point<dim>  count = get_point<dim>(prm, "Number per direction", where);
-        const double      jitter = prm.get_double("Jitter");
+        const Point<dim>            lower  = get_point<dim>(prm, "Lower corner", where);
+        const Point<dim>            upper  = get_point<dim>(prm, "Upper corner", where);
+        const Point<dim>            count  = get_point<dim>(prm, "Number per direction", where);
+        const double                jitter = prm.get_double("Jitter");
         std::array<unsigned int, 3> n{{1, 1, 1}};
         for (unsigned int d = 0; d < dim; ++d)
           {
@@ -199,7 +207,7 @@ namespace vofdem
                     for (unsigned int d = 0; d < dim; ++d)
                       {
                         const double h = (upper[d] - lower[d]) / n[d];
-                        p[d] = lower[d] + (index[d] + 0.5 + jitter * uniform(rng)) * h;
+                        p[d]           = lower[d] + (index[d] + 0.5 + jitter * uniform(rng)) * h;
                       }
                     insertion_points.push_back(p);
                   }
@@ -218,8 +226,9 @@ namespace vofdem
         const std::string type = prm.get("Particles");
         prm.leave_subsection();
         check_input(type != "unset",
-                    "Boundary '" + boundary_name + "' has no particle condition: set `Particles = "
-                    "wall|symmetry|outflow` in `subsection Boundary conditions / subsection " +
+                    "Boundary '" + boundary_name +
+                      "' has no particle condition: set `Particles = "
+                      "wall|symmetry|outflow` in `subsection Boundary conditions / subsection " +
                       boundary_name + "`.");
         boundary_types[id] = type == "wall"     ? ParticleBoundary::wall :
                              type == "symmetry" ? ParticleBoundary::symmetry :
@@ -237,7 +246,7 @@ namespace vofdem
     property_layout.freeze();
     particle_handler.initialize(context.triangulation, context.mapping, property_layout.size());
     particle_handler.signals.particle_lost.connect(
-      [this](const typename Particles::ParticleIterator<dim> &particle,
+      [this](const typename Particles::ParticleIterator<dim>         &particle,
              const typename Triangulation<dim>::active_cell_iterator &cell) {
         on_particle_lost(particle, cell);
       });
@@ -250,8 +259,9 @@ namespace vofdem
   void
   ParticleSystem<dim>::update_bounding_boxes()
   {
-    const auto local = GridTools::compute_mesh_predicate_bounding_box(
-      context.triangulation, IteratorFilters::LocallyOwnedCell());
+    const auto local =
+      GridTools::compute_mesh_predicate_bounding_box(context.triangulation,
+                                                     IteratorFilters::LocallyOwnedCell());
     global_bounding_boxes = Utilities::MPI::all_gather(context.mpi_communicator, local);
 
     double h = std::numeric_limits<double>::max();
@@ -266,7 +276,7 @@ namespace vofdem
   template <int dim>
   void
   ParticleSystem<dim>::insert_from_root(
-    const std::vector<Point<dim>> &                                                  points,
+    const std::vector<Point<dim>>                                                     &points,
     const std::function<void(Particles::ParticleAccessor<dim> &, const unsigned int)> &init)
   {
     // deal.II 9.4.1 hangs in insert_global_particles() when only some ranks
@@ -338,9 +348,9 @@ namespace vofdem
     if (motion != "prescribed velocity")
       return;
     TimerOutput::Scope scope(context.timer, "particles: motion");
-    const double   dt    = context.time.dt;
-    const double   t_old = context.time.time - dt;
-    Vector<double> v(dim);
+    const double       dt    = context.time.dt;
+    const double       t_old = context.time.time - dt;
+    Vector<double>     v(dim);
     for (auto &particle : particle_handler)
       {
         const Point<dim> x = particle.get_location();
@@ -368,13 +378,13 @@ namespace vofdem
   template <int dim>
   void
   ParticleSystem<dim>::on_particle_lost(
-    const typename Particles::ParticleIterator<dim> &         particle,
+    const typename Particles::ParticleIterator<dim>         &particle,
     const typename Triangulation<dim>::active_cell_iterator &cell)
   {
-    const Point<dim> x           = particle->get_location();
-    const Point<dim> cell_center = cell->center();
-    double           distance    = 0;
-    types::boundary_id crossed   = numbers::invalid_boundary_id;
+    const Point<dim>   x           = particle->get_location();
+    const Point<dim>   cell_center = cell->center();
+    double             distance    = 0;
+    types::boundary_id crossed     = numbers::invalid_boundary_id;
     for (const auto &face : cell->face_iterators())
       if (face->at_boundary())
         {
@@ -414,7 +424,7 @@ namespace vofdem
   void
   ParticleSystem<dim>::sort_and_account(const std::string &what)
   {
-    TimerOutput::Scope scope(context.timer, "particles: sort and account");
+    TimerOutput::Scope       scope(context.timer, "particles: sort and account");
     const unsigned long long n_before = expected_count;
     particle_handler.sort_particles_into_subdomains_and_cells();
     check_count(what, n_before);
@@ -434,7 +444,8 @@ namespace vofdem
         std::ostringstream message;
         message << "At step " << context.time.step << " (t = " << context.time.time << " s), "
                 << n_leaks << " particle(s) left the domain through boundaries that do not "
-                << "remove particles during " << what << (leaks.empty() ? "" : "; first: " + leaks[0])
+                << "remove particles during " << what
+                << (leaks.empty() ? "" : "; first: " + leaks[0])
                 << ". Set `Particles = outflow` on that boundary, or fix the motion.";
         throw RunError(message.str());
       }
@@ -453,9 +464,9 @@ namespace vofdem
             joined.insert(joined.end(), part.begin(), part.end());
           return Utilities::MPI::broadcast(comm, joined, 0);
         };
-        auto positions  = gather(stray_positions);
-        const auto ids   = gather(stray_ids);
-        const auto props = gather(stray_properties);
+        auto       positions = gather(stray_positions);
+        const auto ids       = gather(stray_ids);
+        const auto props     = gather(stray_properties);
         if (Utilities::MPI::this_mpi_process(comm) != 0)
           positions.clear();
         insert_from_root(positions,
@@ -471,8 +482,8 @@ namespace vofdem
 
     const unsigned long long removed = Utilities::MPI::sum(n_removed_now, comm);
     n_removed_total += removed;
-    n_removed_now  = 0;
-    expected_count = n_before - removed;
+    n_removed_now                  = 0;
+    expected_count                 = n_before - removed;
     const unsigned long long n_now = particle_handler.n_global_particles();
     if (n_now != expected_count)
       {
@@ -533,8 +544,8 @@ namespace vofdem
   std::string
   ParticleSystem<dim>::save_state() const
   {
-    std::ostringstream             out;
-    boost::archive::text_oarchive  archive(out);
+    std::ostringstream            out;
+    boost::archive::text_oarchive archive(out);
     archive << n_removed_total << n_reinserted << expected_count << pvd << particle_handler;
     return out.str();
   }
@@ -556,9 +567,9 @@ namespace vofdem
   void
   ParticleSystem<dim>::add_statistics(Statistics &statistics)
   {
-    const MPI_Comm comm = context.mpi_communicator;
-    const double   pi   = numbers::PI;
-    double         sums[1 + dim] = {};
+    const MPI_Comm        comm = context.mpi_communicator;
+    const double          pi   = numbers::PI;
+    std::vector<ExactSum> sums(1 + dim);
     for (const auto &particle : particle_handler)
       {
         const auto   props = particle.get_properties();
@@ -571,15 +582,16 @@ namespace vofdem
         for (unsigned int c = 0; c < dim; ++c)
           sums[1 + c] += particle.get_location()[c];
       }
-    Utilities::MPI::sum(ArrayView<const double>(sums, 1 + dim), comm, ArrayView<double>(sums, 1 + dim));
+    ExactSum::reduce(sums, comm);
     const unsigned long long n = particle_handler.n_global_particles();
     statistics.add_integer("particles", n);
     statistics.add_integer("particles_removed", n_removed_total);
     statistics.add_integer("particles_reinserted", n_reinserted);
-    statistics.add("particle_kinetic_energy", sums[0]);
+    statistics.add("particle_kinetic_energy", sums[0].value());
     const char *axis = "xyz";
     for (unsigned int c = 0; c < dim; ++c)
-      statistics.add(std::string("particle_centroid_") + axis[c], n > 0 ? sums[1 + c] / n : 0.);
+      statistics.add(std::string("particle_centroid_") + axis[c],
+                     n > 0 ? sums[1 + c].value() / n : 0.);
   }
 
 
@@ -592,9 +604,16 @@ namespace vofdem
     data_out.build_patches(particle_handler,
                            property_layout.component_names(),
                            property_layout.component_interpretations());
-    const std::string file = data_out.write_vtu_with_pvtu_record(
-      context.output_directory + "/", "particles", index, context.mpi_communicator, 5);
-    pvd.add(context.output_directory, "particles", context.time.time, file, context.mpi_communicator);
+    const std::string file = data_out.write_vtu_with_pvtu_record(context.output_directory + "/",
+                                                                 "particles",
+                                                                 index,
+                                                                 context.mpi_communicator,
+                                                                 5);
+    pvd.add(context.output_directory,
+            "particles",
+            context.time.time,
+            file,
+            context.mpi_communicator);
   }
 
 

@@ -5,7 +5,9 @@
 namespace vofdem
 {
   unsigned int
-  PropertyLayout::add(const std::string &name, const unsigned int n_components, const bool is_vector)
+  PropertyLayout::add(const std::string &name,
+                      const unsigned int n_components,
+                      const bool         is_vector)
   {
     if (frozen)
       throw RunError("particle property slot '" + name +

@@ -11,6 +11,7 @@
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <vofdem/core/exact_sum.h>
 #include <vofdem/core/function.h>
 #include <vofdem/core/statistics.h>
 #include <vofdem/physics/scalar_field.h>
@@ -48,8 +49,8 @@ namespace vofdem
 
   template <int dim>
   ScalarField<dim>::ScalarField(const SimulationContext<dim> &context)
-    : context(context)
-    , dof_handler(context.triangulation)
+      : context(context)
+      , dof_handler(context.triangulation)
   {}
 
 
@@ -61,7 +62,8 @@ namespace vofdem
     prm.enter_subsection("Scalar field");
     fe = std::make_unique<FE_Q<dim>>(prm.get_integer("Degree"));
     prm.enter_subsection("Initial value");
-    initial_value = parse_function<dim>(prm, 1, "subsection Scalar field / subsection Initial value");
+    initial_value =
+      parse_function<dim>(prm, 1, "subsection Scalar field / subsection Initial value");
     prm.leave_subsection();
     prm.leave_subsection();
   }
@@ -96,7 +98,8 @@ namespace vofdem
   void
   ScalarField<dim>::prepare_for_mesh_change()
   {
-    transfer = std::make_unique<parallel::distributed::SolutionTransfer<dim, VectorType>>(dof_handler);
+    transfer =
+      std::make_unique<parallel::distributed::SolutionTransfer<dim, VectorType>>(dof_handler);
     solution.update_ghost_values();
     transfer->prepare_for_coarsening_and_refinement(solution);
   }
@@ -122,7 +125,8 @@ namespace vofdem
   void
   ScalarField<dim>::prepare_for_serialization()
   {
-    transfer = std::make_unique<parallel::distributed::SolutionTransfer<dim, VectorType>>(dof_handler);
+    transfer =
+      std::make_unique<parallel::distributed::SolutionTransfer<dim, VectorType>>(dof_handler);
     solution.update_ghost_values();
     transfer->prepare_for_serialization(solution);
   }
@@ -134,7 +138,8 @@ namespace vofdem
   ScalarField<dim>::deserialize()
   {
     setup_dofs();
-    transfer = std::make_unique<parallel::distributed::SolutionTransfer<dim, VectorType>>(dof_handler);
+    transfer =
+      std::make_unique<parallel::distributed::SolutionTransfer<dim, VectorType>>(dof_handler);
     solution.zero_out_ghost_values();
     transfer->deserialize(solution);
     solution.update_ghost_values();
@@ -147,10 +152,13 @@ namespace vofdem
   void
   ScalarField<dim>::add_statistics(Statistics &statistics)
   {
-    const QGauss<dim> quadrature(fe->degree + 2);
-    FEValues<dim>     fe_values(context.mapping, *fe, quadrature, update_values | update_JxW_values | update_quadrature_points);
-    std::vector<double> values(quadrature.size());
-    double              sums[2] = {0, 0};
+    const QGauss<dim>     quadrature(fe->degree + 2);
+    FEValues<dim>         fe_values(context.mapping,
+                            *fe,
+                            quadrature,
+                            update_values | update_JxW_values | update_quadrature_points);
+    std::vector<double>   values(quadrature.size());
+    std::vector<ExactSum> sums(2);
     initial_value->set_time(0);
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -164,9 +172,9 @@ namespace vofdem
               sums[1] += (values[q] - exact) * (values[q] - exact) * fe_values.JxW(q);
             }
         }
-    Utilities::MPI::sum(ArrayView<const double>(sums, 2), context.mpi_communicator, ArrayView<double>(sums, 2));
-    statistics.add("scalar_field_integral", sums[0]);
-    statistics.add("scalar_field_error", std::sqrt(sums[1]));
+    ExactSum::reduce(sums, context.mpi_communicator);
+    statistics.add("scalar_field_integral", sums[0].value());
+    statistics.add("scalar_field_error", std::sqrt(sums[1].value()));
   }
 
 

@@ -54,15 +54,15 @@ namespace vofdem
     }
 
   private:
-    unsigned int                                          frequency        = 0;
-    unsigned int                                          n_initial_cycles = 0;
-    unsigned int                                          min_level        = 0;
-    unsigned int                                          max_level        = 0;
-    std::string                                           strategy;
-    double                                                refine_fraction  = 0.3;
-    double                                                coarsen_fraction = 0.1;
-    double                                                refine_threshold  = 0.5;
-    double                                                coarsen_threshold = 0.1;
+    unsigned int                                           frequency        = 0;
+    unsigned int                                           n_initial_cycles = 0;
+    unsigned int                                           min_level        = 0;
+    unsigned int                                           max_level        = 0;
+    std::string                                            strategy;
+    double                                                 refine_fraction   = 0.3;
+    double                                                 coarsen_fraction  = 0.1;
+    double                                                 refine_threshold  = 0.5;
+    double                                                 coarsen_threshold = 0.1;
     std::vector<std::unique_ptr<RefinementIndicator<dim>>> indicators;
   };
 } // namespace vofdem

@@ -31,8 +31,7 @@ namespace vofdem
     {}
 
     virtual void
-    compute(const SimulationContext<dim> &context,
-            dealii::Vector<float> &       indicator) const = 0;
+    compute(const SimulationContext<dim> &context, dealii::Vector<float> &indicator) const = 0;
   };
 
   template <int dim>

@@ -16,8 +16,8 @@ namespace vofdem
    */
   void
   declare_function(dealii::ParameterHandler &prm,
-                   const std::string &       default_expression,
-                   const std::string &       documentation);
+                   const std::string        &default_expression,
+                   const std::string        &documentation);
 
   /**
    * Parse the function declared in the current subsection with
@@ -28,5 +28,5 @@ namespace vofdem
   std::unique_ptr<dealii::FunctionParser<dim>>
   parse_function(dealii::ParameterHandler &prm,
                  const unsigned int        n_components,
-                 const std::string &       where);
+                 const std::string        &where);
 } // namespace vofdem

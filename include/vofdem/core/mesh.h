@@ -79,6 +79,6 @@ namespace vofdem
   template <int dim>
   void
   create_coarse_mesh(dealii::parallel::distributed::Triangulation<dim, dim> &tria,
-                     const MeshParameters &                                 parameters,
-                     const BoundaryInfo &                                   info);
+                     const MeshParameters                                   &parameters,
+                     const BoundaryInfo                                     &info);
 } // namespace vofdem

@@ -19,12 +19,12 @@ namespace vofdem
       transient,
       steady
     };
-    Method       method           = Method::transient;
-    double       time_step        = 1e-3;
-    double       end_time         = 1.;
-    unsigned int maximum_steps    = 0;
-    unsigned int random_seed      = 12345;
-    unsigned int progress_every   = 0;
+    Method       method         = Method::transient;
+    double       time_step      = 1e-3;
+    double       end_time       = 1.;
+    unsigned int maximum_steps  = 0;
+    unsigned int random_seed    = 12345;
+    unsigned int progress_every = 0;
 
     static void
     declare_parameters(ParameterHandler &prm);
@@ -51,10 +51,10 @@ namespace vofdem
   /** `subsection Checkpoint`. */
   struct CheckpointParameters
   {
-    unsigned int frequency      = 0;
-    double       wall_minutes   = 0;
-    bool         at_end         = true;
-    bool         resume         = false;
+    unsigned int frequency    = 0;
+    double       wall_minutes = 0;
+    bool         at_end       = true;
+    bool         resume       = false;
 
     static void
     declare_parameters(ParameterHandler &prm);

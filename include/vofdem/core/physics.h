@@ -39,10 +39,10 @@ namespace vofdem
   {
     MPI_Comm                                                mpi_communicator;
     dealii::parallel::distributed::Triangulation<dim, dim> &triangulation;
-    const dealii::Mapping<dim, dim> &                       mapping;
-    const TimeState &                                       time;
-    const BoundaryInfo &                                    boundaries;
-    dealii::TimerOutput &                                   timer;
+    const dealii::Mapping<dim, dim>                        &mapping;
+    const TimeState                                        &time;
+    const BoundaryInfo                                     &boundaries;
+    dealii::TimerOutput                                    &timer;
     unsigned int                                            random_seed;
     std::string                                             output_directory;
     /** The grains, or nullptr if the scene has none. */

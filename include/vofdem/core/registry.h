@@ -28,9 +28,9 @@ namespace vofdem
   public:
     struct Entry
     {
-      std::string                                  name;
-      std::string                                  description;
-      std::function<std::unique_ptr<Interface>()>  create;
+      std::string                                     name;
+      std::string                                     description;
+      std::function<std::unique_ptr<Interface>()>     create;
       std::function<void(dealii::ParameterHandler &)> declare_parameters;
     };
 
@@ -91,8 +91,7 @@ namespace vofdem
     {
       const auto it = entries.find(name);
       check_input(it != entries.end(),
-                  "Unknown model '" + name + "' in '" + parameter +
-                    "'; allowed: " + pattern());
+                  "Unknown model '" + name + "' in '" + parameter + "'; allowed: " + pattern());
       return it->second.create();
     }
 
@@ -109,22 +108,24 @@ namespace vofdem
  * for dim = 2 and 3 under `name`. `Model<dim>::declare_parameters(prm)` must
  * exist (static); the registry of the scene's dimension calls it.
  */
-#define VOFDEM_REGISTER_MODEL(Interface, Model, name, description)            \
-  namespace                                                                   \
-  {                                                                           \
-    const bool VOFDEM_REGISTRY_CONCAT(vofdem_registered_, __LINE__) =         \
-      ::vofdem::Registry<Interface<2>>::instance().add(                       \
-        {name,                                                                \
-         description,                                                         \
-         [] { return std::make_unique<Model<2>>(); },                         \
-         [](dealii::ParameterHandler &prm) {                                  \
-           Model<2>::declare_parameters(prm);                                 \
-         }}) &&                                                               \
-      ::vofdem::Registry<Interface<3>>::instance().add(                       \
-        {name,                                                                \
-         description,                                                         \
-         [] { return std::make_unique<Model<3>>(); },                         \
-         [](dealii::ParameterHandler &prm) {                                  \
-           Model<3>::declare_parameters(prm);                                 \
-         }});                                                                 \
+#define VOFDEM_REGISTER_MODEL(Interface, Model, name, description)                             \
+  namespace                                                                                    \
+  {                                                                                            \
+    const bool VOFDEM_REGISTRY_CONCAT(vofdem_registered_, __LINE__) =                          \
+      ::vofdem::Registry<Interface<2>>::instance().add({name,                                  \
+                                                        description,                           \
+                                                        [] {                                   \
+                                                          return std::make_unique<Model<2>>(); \
+                                                        },                                     \
+                                                        [](dealii::ParameterHandler &prm) {    \
+                                                          Model<2>::declare_parameters(prm);   \
+                                                        }}) &&                                 \
+      ::vofdem::Registry<Interface<3>>::instance().add({name,                                  \
+                                                        description,                           \
+                                                        [] {                                   \
+                                                          return std::make_unique<Model<3>>(); \
+                                                        },                                     \
+                                                        [](dealii::ParameterHandler &prm) {    \
+                                                          Model<3>::declare_parameters(prm);   \
+                                                        }});                                   \
   }

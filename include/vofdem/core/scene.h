@@ -20,7 +20,7 @@ namespace vofdem
    * boundaries `boundary_names` (each gets a subsection in `Boundary conditions`).
    */
   void
-  declare_scene_parameters(dealii::ParameterHandler &      prm,
+  declare_scene_parameters(dealii::ParameterHandler       &prm,
                            const unsigned int              dim,
                            const std::vector<std::string> &boundary_names);
 

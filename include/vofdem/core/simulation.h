@@ -76,7 +76,7 @@ namespace vofdem
     SimulationContext<dim>
     context();
 
-    MPI_Comm                  mpi_communicator;
+    MPI_Comm                   mpi_communicator;
     dealii::ConditionalOStream pcout;
     dealii::TimerOutput        timer;
 
@@ -100,14 +100,14 @@ namespace vofdem
     /** Every physics in lifecycle order, the particles first. */
     std::vector<Physics<dim> *> physics;
 
-    Statistics                              statistics;
-    PvdRecord                               field_pvd;
-    std::vector<dealii::XDMFEntry>          xdmf_entries;
-    unsigned int                            output_index     = 0;
-    unsigned int                            last_output_step = static_cast<unsigned int>(-1);
-    unsigned int                            checkpoint_slot  = 1;
-    double                                  last_checkpoint_wall = 0;
-    unsigned int                            progress_decile      = 0;
-    unsigned int                            last_progress_step   = static_cast<unsigned int>(-1);
+    Statistics                     statistics;
+    PvdRecord                      field_pvd;
+    std::vector<dealii::XDMFEntry> xdmf_entries;
+    unsigned int                   output_index         = 0;
+    unsigned int                   last_output_step     = static_cast<unsigned int>(-1);
+    unsigned int                   checkpoint_slot      = 1;
+    double                         last_checkpoint_wall = 0;
+    unsigned int                   progress_decile      = 0;
+    unsigned int                   last_progress_step   = static_cast<unsigned int>(-1);
   };
 } // namespace vofdem

@@ -6,11 +6,11 @@ namespace vofdem
   struct TimeState
   {
     /** Time at the end of the current step (after advance), or of the last step. */
-    double       time = 0;
+    double time = 0;
     /** Length of the current step. */
-    double       dt = 0;
+    double dt = 0;
     /** Length of the previous step (BDF2 with variable dt needs it). */
-    double       dt_old = 0;
+    double dt_old = 0;
     /** Number of the current step; 0 is the initial state. */
     unsigned int step = 0;
 

@@ -134,7 +134,7 @@ namespace vofdem
 
   private:
     void
-    on_particle_lost(const typename dealii::Particles::ParticleIterator<dim> &particle,
+    on_particle_lost(const typename dealii::Particles::ParticleIterator<dim>         &particle,
                      const typename dealii::Triangulation<dim>::active_cell_iterator &cell);
 
     void
@@ -145,9 +145,9 @@ namespace vofdem
      * the properties of the particle made from points[k] on its owner.
      */
     void
-    insert_from_root(
-      const std::vector<dealii::Point<dim>> &points,
-      const std::function<void(dealii::Particles::ParticleAccessor<dim> &, const unsigned int)> &init);
+    insert_from_root(const std::vector<dealii::Point<dim>>         &points,
+                     const std::function<void(dealii::Particles::ParticleAccessor<dim> &,
+                                              const unsigned int)> &init);
 
     void
     check_count(const std::string &what, const unsigned long long n_before);
@@ -157,13 +157,13 @@ namespace vofdem
     dealii::Particles::ParticleHandler<dim> particle_handler;
 
     // parameters
-    std::string                                         insertion_method;
-    std::vector<dealii::Point<dim>>                     insertion_points;
-    double                                              diameter = 1e-3;
-    double                                              density  = 2500;
-    std::string                                         motion;
-    std::unique_ptr<dealii::FunctionParser<dim>>        velocity_function;
-    double                                              cfl = 0.5;
+    std::string                                            insertion_method;
+    std::vector<dealii::Point<dim>>                        insertion_points;
+    double                                                 diameter = 1e-3;
+    double                                                 density  = 2500;
+    std::string                                            motion;
+    std::unique_ptr<dealii::FunctionParser<dim>>           velocity_function;
+    double                                                 cfl = 0.5;
     std::map<dealii::types::boundary_id, ParticleBoundary> boundary_types;
 
     // slots
@@ -171,16 +171,16 @@ namespace vofdem
     unsigned int diameter_index = 0;
 
     // accounting
-    unsigned long long                   n_removed_total = 0;
-    unsigned long long                   n_removed_now   = 0;
-    unsigned long long                   n_reinserted    = 0;
-    std::vector<std::string>             leaks;
-    std::vector<dealii::Point<dim>>      stray_positions;
-    std::vector<std::vector<double>>     stray_properties;
-    std::vector<dealii::types::particle_index> stray_ids;
+    unsigned long long                                 n_removed_total = 0;
+    unsigned long long                                 n_removed_now   = 0;
+    unsigned long long                                 n_reinserted    = 0;
+    std::vector<std::string>                           leaks;
+    std::vector<dealii::Point<dim>>                    stray_positions;
+    std::vector<std::vector<double>>                   stray_properties;
+    std::vector<dealii::types::particle_index>         stray_ids;
     std::vector<std::vector<dealii::BoundingBox<dim>>> global_bounding_boxes;
-    unsigned long long                   expected_count = 0;
-    double                               minimum_cell_size = 0;
+    unsigned long long                                 expected_count    = 0;
+    double                                             minimum_cell_size = 0;
 
     PvdRecord pvd;
   };

@@ -80,11 +80,11 @@ namespace vofdem
   private:
     using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;
 
-    SimulationContext<dim>                                                  context;
-    std::unique_ptr<dealii::FE_Q<dim>>                                      fe;
-    dealii::DoFHandler<dim>                                                 dof_handler;
-    VectorType                                                              solution;
-    std::unique_ptr<dealii::FunctionParser<dim>>                            initial_value;
+    SimulationContext<dim>                                                            context;
+    std::unique_ptr<dealii::FE_Q<dim>>                                                fe;
+    dealii::DoFHandler<dim>                                                           dof_handler;
+    VectorType                                                                        solution;
+    std::unique_ptr<dealii::FunctionParser<dim>>                                      initial_value;
     std::unique_ptr<dealii::parallel::distributed::SolutionTransfer<dim, VectorType>> transfer;
   };
 } // namespace vofdem

@@ -1,0 +1,94 @@
+// The exact accumulator.
+#include <vofdem/core/exact_sum.h>
+#include <vofdem/core/input_error.h>
+
+#include <cmath>
+
+namespace vofdem
+{
+  void
+  ExactSum::add(const double x)
+  {
+    if (x == 0)
+      return;
+    if (!std::isfinite(x))
+      {
+        ++n_non_finite; // the sum is NaN: statistics then stop the run
+        return;
+      }
+    int          exponent;
+    const double fraction = std::frexp(std::abs(x), &exponent); // |x| = fraction 2^exponent
+    // |x| = mantissa 2^(exponent - 53), mantissa < 2^53, exact.
+    auto mantissa = static_cast<std::uint64_t>(std::ldexp(fraction, 53));
+    int  position = exponent - 53 + 1074; // bit of the mantissa's last digit
+    if (position < 0)
+      {
+        // subnormal: a multiple of 2^-1074, so the bits shifted out are zero
+        mantissa >>= -position;
+        position = 0;
+      }
+    const int               k       = position / 32;
+    const int               shift   = position % 32;
+    const unsigned __int128 shifted = static_cast<unsigned __int128>(mantissa) << shift;
+    const std::int64_t      sign    = x > 0 ? 1 : -1;
+    chunks[k] += sign * static_cast<std::int64_t>(shifted & 0xffffffffu);
+    chunks[k + 1] += sign * static_cast<std::int64_t>((shifted >> 32) & 0xffffffffu);
+    chunks[k + 2] += sign * static_cast<std::int64_t>(shifted >> 64);
+    if (++n_since_normalize == (1u << 30))
+      normalize();
+  }
+
+
+
+  void
+  ExactSum::normalize()
+  {
+    for (int k = 0; k < n_chunks - 1; ++k)
+      {
+        const std::int64_t carry = chunks[k] >> 32; // floor division by 2^32
+        chunks[k] -= carry * (std::int64_t(1) << 32);
+        chunks[k + 1] += carry;
+      }
+    n_since_normalize = 0;
+  }
+
+
+
+  double
+  ExactSum::value() const
+  {
+    if (n_non_finite > 0)
+      return std::nan("");
+    ExactSum copy = *this;
+    copy.normalize();
+    double result = 0;
+    for (int k = n_chunks - 1; k >= 0; --k)
+      result += std::ldexp(static_cast<double>(copy.chunks[k]), 32 * k - 1074);
+    return result;
+  }
+
+
+
+  void
+  ExactSum::reduce(std::vector<ExactSum> &sums, const MPI_Comm comm)
+  {
+    constexpr int             stride = n_chunks + 1;
+    std::vector<std::int64_t> buffer(sums.size() * stride);
+    for (unsigned int i = 0; i < sums.size(); ++i)
+      {
+        sums[i].normalize();
+        for (int k = 0; k < n_chunks; ++k)
+          buffer[i * stride + k] = sums[i].chunks[k];
+        buffer[i * stride + n_chunks] = sums[i].n_non_finite;
+      }
+    // Each normalised chunk is below 2^32, so the integer sum over ranks is exact.
+    MPI_Allreduce(MPI_IN_PLACE, buffer.data(), buffer.size(), MPI_INT64_T, MPI_SUM, comm);
+    for (unsigned int i = 0; i < sums.size(); ++i)
+      {
+        for (int k = 0; k < n_chunks; ++k)
+          sums[i].chunks[k] = buffer[i * stride + k];
+        sums[i].n_non_finite = buffer[i * stride + n_chunks];
+        sums[i].normalize();
+      }
+  }
+} // namespace vofdem

@@ -1,0 +1,185 @@
+#!/usr/bin/env python3
+"""Test driver for vofdem scene tests (called by ctest, see tests/CMakeLists.txt).
+
+Modes:
+  run      run a scene, reduce statistics.csv to a table and compare it with an
+           expected .output file by numdiff (tolerances given by the test)
+  compare  run a scene on two rank counts and compare the two tables by numdiff
+  restart  run a scene unbroken and in two parts (the second resumes from the
+           checkpoint of the first) on the same ranks; the tables must be identical
+  error    run a scene that must fail: check the exit code and that stderr
+           contains each expected text
+Set VOFDEM_UPDATE_EXPECTED=1 to write the expected file of a `run` test instead of
+comparing (only when the change in the numbers is understood; say why in the commit).
+"""
+import argparse
+import csv
+import os
+import shutil
+import subprocess
+import sys
+
+
+def mpi_prefix(ranks):
+    if ranks <= 1:
+        return []
+    env = os.environ
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    return ["mpirun", "-np", str(ranks), "--oversubscribe"]
+
+
+def write_scene(path, prm, overrides):
+    with open(path, "w") as f:
+        f.write("include %s\n" % os.path.abspath(prm))
+        for line in overrides:
+            f.write(line + "\n")
+
+
+def run_vofdem(args, workdir, scene, ranks, timeout):
+    cmd = mpi_prefix(ranks) + [args.vofdem, scene]
+    env = dict(os.environ, DEAL_II_NUM_THREADS="1")
+    proc = subprocess.run(cmd, cwd=workdir, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                          env=env, timeout=timeout, text=True)
+    return proc
+
+
+def directory_override(name):
+    return ["subsection Output", "  set Directory = %s" % name, "end"]
+
+
+def reduce_statistics(csv_file, ignore, out_file):
+    with open(csv_file) as f:
+        rows = list(csv.reader(f))
+    header = rows[0]
+    keep = [i for i, name in enumerate(header) if name not in ignore]
+    with open(out_file, "w") as f:
+        for row in rows:
+            f.write(" ".join(row[i] for i in keep) + "\n")
+
+
+def numdiff(expected, actual, tolerances):
+    cmd = ["numdiff", "-q"] + tolerances.split() + [expected, actual]
+    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if proc.returncode != 0:
+        full = subprocess.run(["numdiff"] + tolerances.split() + [expected, actual],
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        print(full.stdout[-6000:])
+    return proc.returncode == 0
+
+
+def fresh(workdir):
+    if os.path.isdir(workdir):
+        shutil.rmtree(workdir)
+    os.makedirs(workdir)
+
+
+def run_or_fail(args, workdir, scene, ranks):
+    proc = run_vofdem(args, workdir, scene, ranks, args.timeout)
+    if proc.returncode != 0:
+        print(proc.stdout[-3000:])
+        print(proc.stderr[-3000:])
+        sys.exit("vofdem exited with %d" % proc.returncode)
+    return proc
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("mode", choices=["run", "compare", "restart", "error"])
+    p.add_argument("--vofdem", required=True)
+    p.add_argument("--prm", required=True)
+    p.add_argument("--workdir", required=True)
+    p.add_argument("--ranks", type=int, default=1)
+    p.add_argument("--ranks-b", type=int, default=2)
+    p.add_argument("--expected")
+    p.add_argument("--ignore", default="wall_time")
+    p.add_argument("--tolerances", default="-r 1e-8 -a 1e-12")
+    p.add_argument("--split-step", type=int, default=0)
+    p.add_argument("--exit-code", type=int, default=1)
+    p.add_argument("--message", action="append", default=[])
+    p.add_argument("--timeout", type=float, default=600)
+    p.add_argument("--touch", action="append", default=[],
+                   help="files to create in the work folder first (error tests)")
+    args = p.parse_args()
+    ignore = set(args.ignore.split(",")) | {"wall_time"}
+    fresh(args.workdir)
+    w = args.workdir
+
+    if args.mode == "run":
+        scene = os.path.join(w, "scene.prm")
+        write_scene(scene, args.prm, directory_override("output"))
+        run_or_fail(args, w, scene, args.ranks)
+        table = os.path.join(w, "statistics.txt")
+        reduce_statistics(os.path.join(w, "output", "statistics.csv"), ignore, table)
+        if os.environ.get("VOFDEM_UPDATE_EXPECTED"):
+            shutil.copy(table, args.expected)
+            print("wrote", args.expected)
+            return
+        sys.exit(0 if numdiff(args.expected, table, args.tolerances) else 1)
+
+    if args.mode == "compare":
+        tables = []
+        for tag, ranks in (("a", args.ranks), ("b", args.ranks_b)):
+            scene = os.path.join(w, "scene_%s.prm" % tag)
+            write_scene(scene, args.prm, directory_override("output_%s" % tag))
+            run_or_fail(args, w, scene, ranks)
+            table = os.path.join(w, "statistics_%s.txt" % tag)
+            reduce_statistics(os.path.join(w, "output_%s" % tag, "statistics.csv"), ignore, table)
+            tables.append(table)
+        sys.exit(0 if numdiff(tables[0], tables[1], args.tolerances) else 1)
+
+    if args.mode == "restart":
+        full = os.path.join(w, "full.prm")
+        write_scene(full, args.prm, directory_override("full"))
+        run_or_fail(args, w, full, args.ranks)
+        part1 = os.path.join(w, "part1.prm")
+        write_scene(part1, args.prm, directory_override("split") +
+                    ["subsection Simulation control",
+                     "  set Maximum number of steps = %d" % args.split_step, "end"])
+        run_or_fail(args, w, part1, args.ranks)
+        part2 = os.path.join(w, "part2.prm")
+        write_scene(part2, args.prm, directory_override("split") +
+                    ["subsection Checkpoint", "  set Resume = true", "end"])
+        proc = run_or_fail(args, w, part2, args.ranks)
+        if "Resumed from" not in proc.stdout:
+            sys.exit("the second part did not resume from a checkpoint")
+        tables = []
+        for name in ("full", "split"):
+            table = os.path.join(w, name + ".txt")
+            reduce_statistics(os.path.join(w, name, "statistics.csv"), ignore, table)
+            tables.append(table)
+        with open(tables[0]) as a, open(tables[1]) as b:
+            ta, tb = a.read(), b.read()
+        if ta != tb:
+            numdiff(tables[0], tables[1], "-r 0 -a 0")
+            sys.exit("restarted run differs from the unbroken run")
+        print("restart after step %d: %d rows identical" % (args.split_step, ta.count("\n") - 1))
+        return
+
+    if args.mode == "error":
+        scene = os.path.join(w, "scene.prm")
+        # The scene is used as it is (its own Output folder, relative to workdir).
+        shutil.copy(args.prm, scene)
+        for name in args.touch:
+            path = os.path.join(w, name)
+            os.makedirs(os.path.dirname(path) or w, exist_ok=True)
+            open(path, "w").close()
+        proc = run_vofdem(args, w, scene, args.ranks, args.timeout)
+        ok = True
+        if proc.returncode != args.exit_code:
+            print("exit code %d, expected %d" % (proc.returncode, args.exit_code))
+            ok = False
+        for text in args.message:
+            if text not in proc.stderr:
+                print("stderr lacks: %r" % text)
+                ok = False
+        lines = [l for l in proc.stderr.splitlines() if l.startswith("vofdem:")]
+        if len(lines) != 1:
+            print("expected exactly one 'vofdem:' line on stderr, got %d" % len(lines))
+            ok = False
+        print(proc.stderr[-2000:])
+        sys.exit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,53 @@
+# The list of tests. Quick ones run in CI; see tests/CMakeLists.txt for the helpers.
+
+# --- unit tests ----------------------------------------------------------------------
+vofdem_unit_test(statistics)
+vofdem_unit_test(exact_sum)
+vofdem_unit_test(exact_sum RANKS 2)
+vofdem_unit_test(weir_mesh TOLERANCES "-r 1e-6 -a 1e-12")
+
+# --- scenes --------------------------------------------------------------------------
+# The default scene (prm/default.prm) as shipped, and on 2 ranks. Its mesh coarsens
+# behind the particles; deal.II 9.4.1 can not coarsen a family split by a partition
+# boundary, so `cells` and `dofs` may differ by a few between 1 and 2 ranks and are
+# left out of that comparison (no_coarsening_np1_np2 compares every column).
+vofdem_scene_test(scenes/default PRM scenes/default.prm OUTPUT scenes/default.output)
+vofdem_compare_test(scenes/default_np1_np2 PRM scenes/default.prm RANKS_A 1 RANKS_B 2
+  IGNORE "wall_time,cells,dofs" TOLERANCES "-r 1e-8 -a 1e-12")
+vofdem_compare_test(scenes/no_coarsening_np1_np2 PRM scenes/no_coarsening.prm RANKS_A 1 RANKS_B 2
+  TOLERANCES "-r 1e-8 -a 1e-12")
+vofdem_restart_test(scenes/restart_np1 PRM scenes/default.prm RANKS 1 SPLIT_STEP 37)
+vofdem_restart_test(scenes/restart_np2 PRM scenes/default.prm RANKS 2 SPLIT_STEP 23)
+vofdem_scene_test(scenes/outflow PRM scenes/outflow.prm OUTPUT scenes/outflow.output)
+vofdem_scene_test(scenes/particles_amr_3d PRM scenes/particles_amr_3d.prm RANKS 2
+  OUTPUT scenes/particles_amr_3d.output IGNORE "wall_time,cells,dofs")
+vofdem_scene_test(scenes/hdf5 PRM scenes/hdf5.prm RANKS 2 OUTPUT scenes/hdf5.output
+  IGNORE "wall_time,cells,dofs")
+vofdem_scene_test(scenes/weir_2d PRM scenes/weir_2d.prm OUTPUT scenes/weir_2d.output)
+vofdem_scene_test(scenes/weir_3d PRM scenes/weir_3d.prm RANKS 2 OUTPUT scenes/weir_3d.output)
+vofdem_scene_test(scenes/gmsh PRM scenes/gmsh.prm OUTPUT scenes/gmsh.output)
+
+# --- bad input ----------------------------------------------------------------------
+include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)
+add_test(NAME bad_input/missing_scene_file
+  COMMAND sh -c "! $<TARGET_FILE:vofdem> no-such-scene.prm 2> err.txt && grep -q \"Cannot open the scene file 'no-such-scene.prm'\" err.txt")
+set_tests_properties(bad_input/missing_scene_file PROPERTIES LABELS quick)
+
+# --- parameters and documentation ----------------------------------------------------
+# doc/parameters.prm must be what `vofdem --print-parameters` prints
+# (scripts/update-parameter-doc.sh rewrites it).
+add_test(NAME doc/parameters_up_to_date
+  COMMAND sh -c "$<TARGET_FILE:vofdem> --print-parameters | diff -u ${CMAKE_SOURCE_DIR}/doc/parameters.prm -")
+set_tests_properties(doc/parameters_up_to_date PROPERTIES LABELS quick)
+add_test(NAME doc/print_parameters_of_scene
+  COMMAND sh -c "$<TARGET_FILE:vofdem> --print-parameters ${CMAKE_SOURCE_DIR}/prm/default.prm | grep -q 'set Directory *= output/default'")
+set_tests_properties(doc/print_parameters_of_scene PROPERTIES LABELS quick)
+
+# --- formatting ----------------------------------------------------------------------
+find_program(CLANG_FORMAT_EXECUTABLE clang-format-14)
+if(CLANG_FORMAT_EXECUTABLE)
+  add_test(NAME format/clang_format
+    COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format.sh ${CLANG_FORMAT_EXECUTABLE}
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(format/clang_format PROPERTIES LABELS quick)
+endif()
