@@ -273,8 +273,10 @@ namespace vofdem
 
 
   void
-  MeshParameters::declare_parameters(ParameterHandler &prm)
+  MeshParameters::declare_parameters(ParameterHandler &prm, const unsigned int dim)
   {
+    const std::string zeros = dim == 2 ? "0, 0" : "0, 0, 0";
+    const std::string ones  = dim == 2 ? "1, 1" : "1, 1, 1";
     prm.enter_subsection("Mesh");
     prm.declare_entry("Type",
                       "box",
@@ -299,15 +301,15 @@ namespace vofdem
                       "`subsection Boundary conditions`.");
     prm.enter_subsection("Box");
     prm.declare_entry("Lower corner",
-                      "0, 0, 0",
+                      zeros,
                       Patterns::Anything(),
                       "Lowest corner (m), dim comma-separated coordinates.");
     prm.declare_entry("Upper corner",
-                      "1, 1, 1",
+                      ones,
                       Patterns::Anything(),
                       "Highest corner (m), dim comma-separated coordinates.");
     prm.declare_entry("Subdivisions",
-                      "1, 1, 1",
+                      ones,
                       Patterns::Anything(),
                       "Coarse cells per direction, dim comma-separated integers.");
     prm.leave_subsection();
@@ -377,9 +379,10 @@ namespace vofdem
              {std::pair<std::string, std::size_t>{"Lower corner", lower.size()},
               {"Upper corner", upper.size()},
               {"Subdivisions", n.size()}})
-          check_input(list >= dim,
+          check_input(list == dim,
                       "`" + name + "` in `" + where + "` needs " + std::to_string(dim) +
-                        " comma-separated values for a " + std::to_string(dim) + "D scene.");
+                        " comma-separated values for a " + std::to_string(dim) +
+                        "D scene (it has " + std::to_string(list) + ").");
         lower.resize(dim);
         upper.resize(dim);
         subdivisions.resize(dim);

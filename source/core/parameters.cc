@@ -134,8 +134,9 @@ namespace vofdem
                       "false",
                       Bool(),
                       "Continue from the newest complete checkpoint in the "
-                      "output folder instead of starting anew. Use the same "
-                      "scene and the same number of MPI ranks.");
+                      "output folder instead of starting anew, with the same "
+                      "scene. On the same number of MPI ranks the run continues "
+                      "bit for bit; on another number the mesh is repartitioned.");
     prm.leave_subsection();
   }
 

@@ -28,7 +28,7 @@ namespace vofdem
                         Patterns::Integer(2, 3),
                         "Space dimension of the scene: 2 or 3 (one binary runs both).");
       SimulationControlParameters::declare_parameters(prm);
-      MeshParameters::declare_parameters(prm);
+      MeshParameters::declare_parameters(prm, dim);
       OutputParameters::declare_parameters(prm);
       CheckpointParameters::declare_parameters(prm);
       Simulation<dim>::declare_parameters(prm);
@@ -109,12 +109,17 @@ namespace vofdem
       check_input(static_cast<bool>(file), "Cannot open the scene file '" + filename + "'.");
     }
 
-    // Pass 1: dimension and mesh, to know the boundary names.
+    // Pass 0: the dimension, which the defaults of later entries depend on.
+    ParameterHandler dimension_only;
+    dimension_only.declare_entry("Dimension", "2", Patterns::Integer(2, 3), "");
+    parse(dimension_only, filename, true);
+    const unsigned int dim = dimension_only.get_integer("Dimension");
+
+    // Pass 1: the mesh, to know the boundary names.
     ParameterHandler first;
-    declare_scene_parameters(first, 2, {});
+    declare_scene_parameters(first, dim, {});
     parse(first, filename, true);
-    const unsigned int dim = first.get_integer("Dimension");
-    MeshParameters     mesh;
+    MeshParameters mesh;
     mesh.parse_parameters(first, dim);
     const BoundaryInfo boundaries = mesh.boundary_info(dim);
 

@@ -52,9 +52,11 @@ namespace vofdem
     {
       const std::string name = path.filename().string();
       const std::string ext  = path.extension().string();
+      const bool        ours = name.rfind("fields", 0) == 0 || name.rfind("particles", 0) == 0;
       return name == "statistics.csv" || name == "checkpoint.last" ||
-             name.rfind("checkpoint-", 0) == 0 || ext == ".pvd" || ext == ".pvtu" ||
-             ext == ".vtu" || ext == ".xdmf" || ext == ".h5";
+             name.rfind("checkpoint-", 0) == 0 ||
+             (ours &&
+              (ext == ".pvd" || ext == ".pvtu" || ext == ".vtu" || ext == ".xdmf" || ext == ".h5"));
     }
   } // namespace
 
@@ -102,7 +104,7 @@ namespace vofdem
   Simulation<dim>::Simulation(ParameterHandler &prm, const MPI_Comm comm)
       : mpi_communicator(comm)
       , pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0)
-      , timer(comm, pcout, TimerOutput::never, TimerOutput::wall_times)
+      , timer(pcout, TimerOutput::never, TimerOutput::wall_times)
       // Mesh reconstruction after repartitioning keeps the cell order
       // reproducible across checkpoint/resume. No deal.II smoothing: p4est
       // enforces the 2:1 balance itself, and local smoothing near partition
@@ -192,10 +194,6 @@ namespace vofdem
         else
           {
             fs::create_directories(dir, error);
-            if (output.overwrite && fs::exists(dir))
-              for (const auto &entry : fs::directory_iterator(dir, error))
-                if (is_run_file(entry.path()))
-                  fs::remove_all(entry.path(), error);
             std::ofstream probe(dir / ".vofdem-write-test");
             if (!probe)
               {
@@ -247,12 +245,9 @@ namespace vofdem
         owned_physics.push_back(std::move(field));
       }
 
-    // The context handed out above has no particle pointer yet; give every
-    // physics made after the particles the final one.
-    if (particles)
-      particles->initialize();
     if (particles)
       {
+        particles->initialize();
         triangulation.signals.weight.connect(
           [this](const typename Triangulation<dim>::cell_iterator &cell,
                  const typename Triangulation<dim>::CellStatus     status) -> unsigned int {
@@ -261,6 +256,8 @@ namespace vofdem
           });
       }
 
+    // Every check that needs the whole scene, before any work.
+    adaptivity.check(context());
 
     if (!checkpoint.resume)
       for (auto *p : physics)
@@ -381,7 +378,7 @@ namespace vofdem
           {
             DataOutBase::DataOutFilter filter(DataOutBase::DataOutFilterFlags(true, true));
             data_out.write_filtered_data(filter);
-            const std::string h5 = "fields-" + Utilities::int_to_string(output_index, 5) + ".h5";
+            const std::string h5 = "fields_" + Utilities::int_to_string(output_index, 5) + ".h5";
             data_out.write_hdf5_parallel(filter, output.directory + "/" + h5, mpi_communicator);
             xdmf_entries.push_back(
               data_out.create_xdmf_entry(filter, h5, time.time, mpi_communicator));
@@ -390,8 +387,8 @@ namespace vofdem
                                      mpi_communicator);
           }
       }
-    if (output.write_particles)
-      for (auto *p : physics)
+    for (auto *p : physics)
+      if (output.write_particles || p != particles.get())
         p->write_output(output_index);
     ++output_index;
   }
@@ -442,6 +439,7 @@ namespace vofdem
         fs::rename(tmp, fs::path(output.directory) / "checkpoint.last");
       }
     last_checkpoint_wall = wall_time();
+    last_checkpoint_step = time.step;
   }
 
 
@@ -474,7 +472,7 @@ namespace vofdem
       pcout << "Note: the checkpoint was written on " << n_ranks << " ranks and is read on "
             << n_now << "; the mesh is repartitioned and results may differ in the last digits."
             << std::endl;
-    triangulation.load((dir / "triangulation").string(), n_ranks != n_now);
+    triangulation.load((dir / "triangulation").string());
 
     for (auto *p : physics)
       {
@@ -485,6 +483,11 @@ namespace vofdem
       }
     for (auto *p : physics)
       p->deserialize();
+    // On another number of ranks the loaded partition only balances cells:
+    // balance the particle load too.
+    if (n_ranks != n_now)
+      change_mesh(false);
+    last_checkpoint_step = time.step;
     pcout << "Resumed from " << dir.string() << " at step " << time.step << ", t = " << time.time
           << " s." << std::endl;
   }
@@ -497,9 +500,13 @@ namespace vofdem
   {
     if (Utilities::MPI::this_mpi_process(mpi_communicator) != 0 || last_progress_step == time.step)
       return;
-    const double       elapsed  = wall_time();
-    const double       fraction = control.end_time > 0 ? time.time / control.end_time : 1.;
-    const double       eta      = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
+    const double elapsed  = wall_time();
+    const double fraction = control.end_time > 0 ? time.time / control.end_time : 1.;
+    // ETA from the pace of this run (which may have resumed midway).
+    const double       done = control.end_time > run_start_time ?
+                                (time.time - run_start_time) / (control.end_time - run_start_time) :
+                                1.;
+    const double       eta  = done > 0 ? (elapsed - run_start_wall) * (1 - done) / done : 0;
     std::ostringstream line;
     line << "step " << time.step << "  t = " << std::setprecision(6) << time.time
          << " s  dt = " << std::setprecision(3) << time.dt << " s  wall " << format_seconds(elapsed)
@@ -537,6 +544,17 @@ namespace vofdem
           << " MPI rank(s); output in '" << output.directory << "'" << std::endl;
 
     const std::string statistics_file = output.directory + "/statistics.csv";
+    if (output.overwrite && !checkpoint.resume &&
+        Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      {
+        // Only now, after every check of the scene passed, replace the old run.
+        std::error_code error;
+        for (const auto &entry : fs::directory_iterator(output.directory, error))
+          if (is_run_file(entry.path()))
+            fs::remove_all(entry.path(), error);
+      }
+    MPI_Barrier(mpi_communicator);
+
     if (checkpoint.resume)
       {
         read_checkpoint();
@@ -562,6 +580,8 @@ namespace vofdem
         write_output();
       }
     last_checkpoint_wall = wall_time();
+    run_start_time       = time.time;
+    run_start_wall       = wall_time();
 
     const double end = control.end_time;
     while (time.time < end * (1 - 1e-12) &&
@@ -601,13 +621,23 @@ namespace vofdem
       }
 
     write_output();
-    if (checkpoint.at_end)
+    if (checkpoint.at_end && last_checkpoint_step != time.step)
       write_checkpoint();
     print_progress(true);
+
+    std::string written = "statistics.csv";
+    if (output.write_fields)
+      written += output.format == "vtu" ? ", fields.pvd" : ", fields.xdmf";
+    if (particles && output.write_particles)
+      written += ", particles.pvd";
+    if (last_checkpoint_step == time.step)
+      written += ", checkpoint";
     pcout << "Finished at step " << time.step << ", t = " << time.time << " s. Results in '"
-          << output.directory << "' (statistics.csv, fields.pvd, particles.pvd)." << std::endl;
+          << output.directory << "' (" << written << ")." << std::endl;
     timer.print_wall_time_statistics(mpi_communicator);
   }
+
+
 
   template class Simulation<2>;
   template class Simulation<3>;

@@ -1,4 +1,6 @@
 // statistics.csv writer.
+#include <deal.II/base/mpi.h>
+
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/statistics.h>
 
@@ -43,44 +45,52 @@ namespace vofdem
   Statistics::open(const std::string &name, const long long keep_until_step)
   {
     filename = name;
-    if (rank_of(comm) != 0)
-      return;
-
-    std::vector<std::string> kept_lines;
-    if (keep_until_step >= 0)
+    // Rank 0 does the file work; what it finds is broadcast so that every
+    // rank throws together (an error on one rank alone would hang the others).
+    std::string problem;
+    if (rank_of(comm) == 0)
       {
-        std::ifstream in(filename);
-        check_input(static_cast<bool>(in),
-                    "Resume: the earlier run's " + filename +
-                      " is missing; it is needed to continue the statistics.");
-        std::string line;
-        if (std::getline(in, line))
-          header_from_file = split_csv_line(line);
-        while (std::getline(in, line))
+        std::vector<std::string> kept_lines;
+        if (keep_until_step >= 0)
           {
-            if (line.empty())
-              continue;
-            const long long step = std::stoll(line.substr(0, line.find(',')));
-            if (step <= keep_until_step)
-              kept_lines.push_back(line);
+            std::ifstream in(filename);
+            if (!in)
+              problem = "Resume: the earlier run's " + filename +
+                        " is missing; it is needed to continue the statistics.";
+            std::string line;
+            if (in && std::getline(in, line))
+              header_from_file = split_csv_line(line);
+            while (in && std::getline(in, line))
+              {
+                if (line.empty())
+                  continue;
+                const long long step = std::stoll(line.substr(0, line.find(',')));
+                if (step <= keep_until_step)
+                  kept_lines.push_back(line);
+              }
+          }
+        if (problem.empty())
+          {
+            file.open(filename, std::ios::out | std::ios::trunc);
+            if (!file)
+              problem = "Cannot write " + filename +
+                        ": check that `set Directory` in `subsection Output` names a writable "
+                        "folder.";
+          }
+        if (problem.empty() && !header_from_file.empty())
+          {
+            for (unsigned int i = 0; i < header_from_file.size(); ++i)
+              file << (i == 0 ? "" : ",") << header_from_file[i];
+            file << '\n';
+            for (const auto &line : kept_lines)
+              file << line << '\n';
+            file.flush();
+            header_written = true;
           }
       }
-
-    file.open(filename, std::ios::out | std::ios::trunc);
-    check_input(static_cast<bool>(file),
-                "Cannot write " + filename +
-                  ": check that `set Directory` in `subsection Output` names a "
-                  "writable folder.");
-    if (!header_from_file.empty())
-      {
-        for (unsigned int i = 0; i < header_from_file.size(); ++i)
-          file << (i == 0 ? "" : ",") << header_from_file[i];
-        file << '\n';
-        for (const auto &line : kept_lines)
-          file << line << '\n';
-        file.flush();
-        header_written = true;
-      }
+    problem          = dealii::Utilities::MPI::broadcast(comm, problem, 0);
+    header_from_file = dealii::Utilities::MPI::broadcast(comm, header_from_file, 0);
+    check_input(problem.empty(), problem);
   }
 
 

@@ -20,11 +20,16 @@ namespace vofdem
     {}
 
     void
-    compute(const SimulationContext<dim> &context, Vector<float> &indicator) const override
+    check(const SimulationContext<dim> &context) const override
     {
       check_input(context.particles != nullptr,
                   "The `particle count` indicator in `subsection Adaptivity` needs "
                   "`Enabled = true` in `subsection Particles`.");
+    }
+
+    void
+    compute(const SimulationContext<dim> &context, Vector<float> &indicator) const override
+    {
       const auto &handler = context.particles->handler();
       for (const auto &cell : context.triangulation.active_cell_iterators())
         if (cell->is_locally_owned())

@@ -86,21 +86,24 @@ namespace vofdem
                       "`list`: at `Positions`. `lattice`: the centres of a "
                       "`Number per direction` lattice filling the box between "
                       "`Lower corner` and `Upper corner`, moved by a random "
-                      "`Jitter` (fraction of the spacing).");
+                      "`Jitter`.");
     prm.declare_entry("Positions",
                       "",
                       Patterns::Anything(),
                       "Points separated by ';', coordinates by ','.");
-    prm.declare_entry("Lower corner", "0, 0, 0", Patterns::Anything(), "Lattice box (m).");
-    prm.declare_entry("Upper corner", "1, 1, 1", Patterns::Anything(), "Lattice box (m).");
+    const std::string zeros = dim == 2 ? "0, 0" : "0, 0, 0";
+    const std::string ones  = dim == 2 ? "1, 1" : "1, 1, 1";
+    prm.declare_entry("Lower corner", zeros, Patterns::Anything(), "Lattice box (m).");
+    prm.declare_entry("Upper corner", ones, Patterns::Anything(), "Lattice box (m).");
     prm.declare_entry("Number per direction",
-                      "1, 1, 1",
+                      ones,
                       Patterns::Anything(),
                       "Lattice points per direction, dim integers.");
     prm.declare_entry("Jitter",
                       "0",
                       Patterns::Double(0., 1.),
-                      "Random displacement of lattice points, as a fraction of the spacing.");
+                      "Random displacement of lattice points: each coordinate moves by "
+                      "up to +-Jitter/2 of the lattice spacing.");
     prm.leave_subsection();
     prm.leave_subsection();
   }
@@ -137,6 +140,7 @@ namespace vofdem
   template <int dim>
   ParticleSystem<dim>::ParticleSystem(const SimulationContext<dim> &context)
       : context(context)
+      , cache(context.triangulation, context.mapping)
   {
     velocity_index = property_layout.add("velocity", dim, true);
     diameter_index = property_layout.add("diameter", 1, false);
@@ -166,7 +170,19 @@ namespace vofdem
           {
             std::vector<double> x;
             for (const auto &c : split_and_trim(text, ','))
-              x.push_back(std::stod(c));
+              {
+                std::size_t used = 0;
+                try
+                  {
+                    x.push_back(std::stod(c, &used));
+                  }
+                catch (...)
+                  {
+                    used = 0;
+                  }
+                check_input(used == c.size() && used > 0,
+                            "`Positions` in `" + where + "`: '" + c + "' is not a number.");
+              }
             check_input(x.size() == dim,
                         "`Positions` in `" + where + "`: '" + text + "' does not have " +
                           std::to_string(dim) + " coordinates.");
@@ -381,20 +397,31 @@ namespace vofdem
     const typename Particles::ParticleIterator<dim>         &particle,
     const typename Triangulation<dim>::active_cell_iterator &cell)
   {
-    const Point<dim>   x           = particle->get_location();
-    const Point<dim>   cell_center = cell->center();
-    double             distance    = 0;
-    types::boundary_id crossed     = numbers::invalid_boundary_id;
-    for (const auto &face : cell->face_iterators())
-      if (face->at_boundary())
-        {
-          const double s = (x - face->center()) * face_normal<dim>(face, cell_center);
-          if (s > distance)
-            {
-              distance = s;
-              crossed  = face->boundary_id();
-            }
-        }
+    // Outside which boundary face is it? Look at the last cell and, for
+    // particles that left near a corner, the cells sharing a vertex with it.
+    const Point<dim>   x        = particle->get_location();
+    double             distance = 0;
+    types::boundary_id crossed  = numbers::invalid_boundary_id;
+    const auto         check    = [&](const typename Triangulation<dim>::active_cell_iterator &c) {
+      for (const auto &face : c->face_iterators())
+        if (face->at_boundary())
+          {
+            const double s = (x - face->center()) * face_normal<dim>(face, c->center());
+            if (s > distance)
+              {
+                distance = s;
+                crossed  = face->boundary_id();
+              }
+          }
+    };
+    check(cell);
+    if (crossed == numbers::invalid_boundary_id)
+      {
+        const auto &vertex_to_cells = cache.get_vertex_to_cell_map();
+        for (const unsigned int v : cell->vertex_indices())
+          for (const auto &neighbor : vertex_to_cells[cell->vertex_index(v)])
+            check(neighbor);
+      }
 
     if (crossed != numbers::invalid_boundary_id)
       {

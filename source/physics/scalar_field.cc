@@ -79,6 +79,25 @@ namespace vofdem
     IndexSet       relevant;
     DoFTools::extract_locally_relevant_dofs(dof_handler, relevant);
     solution.reinit(owned, relevant, context.mpi_communicator);
+    constraints.clear();
+    constraints.reinit(relevant);
+    DoFTools::make_hanging_node_constraints(dof_handler, constraints);
+    constraints.close();
+  }
+
+
+
+  template <int dim>
+  void
+  ScalarField<dim>::make_conforming()
+  {
+    // Hanging nodes take the values of the coarse side, so the field is
+    // continuous; then refresh the ghosts.
+    VectorType owned(dof_handler.locally_owned_dofs(), context.mpi_communicator);
+    owned.copy_locally_owned_data_from(solution);
+    constraints.distribute(owned);
+    solution.copy_locally_owned_data_from(owned);
+    solution.update_ghost_values();
   }
 
 
@@ -89,7 +108,7 @@ namespace vofdem
   {
     initial_value->set_time(0);
     VectorTools::interpolate(context.mapping, dof_handler, *initial_value, solution);
-    solution.update_ghost_values();
+    make_conforming();
   }
 
 
@@ -115,7 +134,7 @@ namespace vofdem
     // with other ranks, and interpolate() compresses them.
     solution.zero_out_ghost_values();
     transfer->interpolate(solution);
-    solution.update_ghost_values();
+    make_conforming();
     transfer.reset();
   }
 
@@ -142,7 +161,7 @@ namespace vofdem
       std::make_unique<parallel::distributed::SolutionTransfer<dim, VectorType>>(dof_handler);
     solution.zero_out_ghost_values();
     transfer->deserialize(solution);
-    solution.update_ghost_values();
+    make_conforming();
     transfer.reset();
   }
 

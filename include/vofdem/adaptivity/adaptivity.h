@@ -40,6 +40,14 @@ namespace vofdem
       return enabled() ? n_initial_cycles : 0;
     }
 
+    /** Let each indicator check the scene, before any work. */
+    void
+    check(const SimulationContext<dim> &context) const
+    {
+      for (const auto &indicator : indicators)
+        indicator->check(context);
+    }
+
     /**
      * Compute the indicators and set refine/coarsen flags within the level
      * limits. Returns false if no cell is flagged (then nothing needs to change).

@@ -30,6 +30,11 @@ namespace vofdem
     parse_parameters(dealii::ParameterHandler &)
     {}
 
+    /** Check that the scene has what the indicator needs (InputError if not). */
+    virtual void
+    check(const SimulationContext<dim> &) const
+    {}
+
     virtual void
     compute(const SimulationContext<dim> &context, dealii::Vector<float> &indicator) const = 0;
   };

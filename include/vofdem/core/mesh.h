@@ -59,8 +59,9 @@ namespace vofdem
     // gmsh
     std::string file_name;
 
+    /** Declarations with the defaults of a `dim`-dimensional scene. */
     static void
-    declare_parameters(ParameterHandler &prm);
+    declare_parameters(ParameterHandler &prm, const unsigned int dim);
 
     /** Parse and check everything that can be checked before the mesh exists. */
     void

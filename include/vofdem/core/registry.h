@@ -3,7 +3,9 @@
 
 #include <vofdem/core/input_error.h>
 
+#include <cstdlib>
 #include <functional>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <string>
@@ -45,7 +47,12 @@ namespace vofdem
     add(Entry entry)
     {
       const std::string name = entry.name;
-      entries.emplace(name, std::move(entry));
+      if (!entries.emplace(name, std::move(entry)).second)
+        {
+          // Two models with one name: a programming error, found at start-up.
+          std::cerr << "vofdem: two models are registered as '" << name << "'" << std::endl;
+          std::abort();
+        }
       return true;
     }
 

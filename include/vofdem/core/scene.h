@@ -25,9 +25,9 @@ namespace vofdem
                            const std::vector<std::string> &boundary_names);
 
   /**
-   * Read `filename` in two passes: the first learns the dimension and the
-   * boundary names (skipping what it does not know), the second declares
-   * everything for them and reads strictly, so a misspelled or unknown entry,
+   * Read `filename` in three passes: the first learns the dimension, the
+   * second the boundary names of the mesh (both skip what they do not know),
+   * the third declares everything for them and reads strictly, so a misspelled or unknown entry,
    * a value out of range or a missing file throws InputError with the file,
    * the line and the entry.
    */

@@ -107,6 +107,9 @@ namespace vofdem
     unsigned int                   last_output_step     = static_cast<unsigned int>(-1);
     unsigned int                   checkpoint_slot      = 1;
     double                         last_checkpoint_wall = 0;
+    unsigned int                   last_checkpoint_step = static_cast<unsigned int>(-1);
+    double                         run_start_time       = 0;
+    double                         run_start_wall       = 0;
     unsigned int                   progress_decile      = 0;
     unsigned int                   last_progress_step   = static_cast<unsigned int>(-1);
   };

@@ -5,6 +5,8 @@
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <deal.II/grid/grid_tools_cache.h>
+
 #include <deal.II/particles/particle_handler.h>
 
 #include <vofdem/core/physics.h>
@@ -152,7 +154,9 @@ namespace vofdem
     void
     check_count(const std::string &what, const unsigned long long n_before);
 
-    SimulationContext<dim>                  context;
+    SimulationContext<dim> context;
+    /** Vertex-to-cell map for classifying lost particles; rebuilt after mesh changes. */
+    dealii::GridTools::Cache<dim>           cache;
     PropertyLayout                          property_layout;
     dealii::Particles::ParticleHandler<dim> particle_handler;
 

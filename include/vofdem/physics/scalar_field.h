@@ -11,6 +11,7 @@
 
 #include <deal.II/fe/fe_q.h>
 
+#include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/la_parallel_vector.h>
 
 #include <vofdem/core/physics.h>
@@ -78,12 +79,16 @@ namespace vofdem
     }
 
   private:
+    void
+    make_conforming();
+
     using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;
 
     SimulationContext<dim>                                                            context;
     std::unique_ptr<dealii::FE_Q<dim>>                                                fe;
     dealii::DoFHandler<dim>                                                           dof_handler;
     VectorType                                                                        solution;
+    dealii::AffineConstraints<double>                                                 constraints;
     std::unique_ptr<dealii::FunctionParser<dim>>                                      initial_value;
     std::unique_ptr<dealii::parallel::distributed::SolutionTransfer<dim, VectorType>> transfer;
   };
