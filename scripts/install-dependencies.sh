@@ -7,7 +7,7 @@ packages=(
   libdeal.ii-dev                          # deal.II 9.4.1 with MPI, p4est, Trilinos, HDF5, PETSc
   openmpi-bin                             # mpirun
   numdiff                                 # test output comparison
-  python3 python3-matplotlib              # test driver, plots
+  python3 python3-matplotlib python3-meshio  # test driver, plots (meshio reads VTU)
   clang-format-14                         # format check
 )
 missing=()
