@@ -19,6 +19,8 @@ vofdem_compare_test(scenes/no_coarsening_np1_np2 PRM scenes/no_coarsening.prm RA
 vofdem_restart_test(scenes/restart_np1 PRM scenes/default.prm RANKS 1 SPLIT_STEP 37)
 vofdem_restart_test(scenes/restart_np2 PRM scenes/default.prm RANKS 2 SPLIT_STEP 23)
 vofdem_scene_test(scenes/outflow PRM scenes/outflow.prm OUTPUT scenes/outflow.output)
+vofdem_scene_test(scenes/particles_on_vertices PRM scenes/particles_on_vertices.prm RANKS 2
+  OUTPUT scenes/particles_on_vertices.output IGNORE "wall_time,cells,dofs")
 vofdem_scene_test(scenes/particles_amr_3d PRM scenes/particles_amr_3d.prm RANKS 2
   OUTPUT scenes/particles_amr_3d.output IGNORE "wall_time,cells,dofs")
 vofdem_scene_test(scenes/hdf5 PRM scenes/hdf5.prm RANKS 2 OUTPUT scenes/hdf5.output
