@@ -128,7 +128,7 @@ endfunction()
 
 # A scene that must fail with EXIT_CODE and print each MESSAGE on stderr.
 function(vofdem_error_test NAME)
-  cmake_parse_arguments(T "" "PRM;RANKS;EXIT_CODE" "MESSAGE;TOUCH" ${ARGN})
+  cmake_parse_arguments(T "" "PRM;RANKS;EXIT_CODE" "MESSAGE;TOUCH;FILE" ${ARGN})
   if(NOT T_RANKS)
     set(T_RANKS 1)
   endif()
@@ -142,6 +142,9 @@ function(vofdem_error_test NAME)
   endforeach()
   foreach(_t ${T_TOUCH})
     list(APPEND _args --touch "${_t}")
+  endforeach()
+  foreach(_f ${T_FILE})
+    list(APPEND _args --file "${_f}")
   endforeach()
   add_test(NAME ${NAME}
     COMMAND ${Python3_EXECUTABLE} ${VOFDEM_TEST_DRIVER} error --vofdem $<TARGET_FILE:vofdem>

@@ -22,3 +22,4 @@ vofdem_error_test(bad_input/unknown_boundary_subsection PRM bad_input/unknown_bo
 vofdem_error_test(bad_input/unknown_indicator PRM bad_input/unknown_indicator.prm MESSAGE "Indicators" "kelly" )
 vofdem_error_test(bad_input/unknown_subsection PRM bad_input/unknown_subsection.prm MESSAGE "Outptu" )
 vofdem_error_test(bad_input/wrong_number_of_components PRM bad_input/wrong_number_of_components.prm MESSAGE "has 1 components" "2 are needed" )
+vofdem_error_test(bad_input/diverging_run PRM bad_input/diverging_run.prm EXIT_CODE 2 MESSAGE "diverged at step 3" "non-finite position" FILE output/checkpoint.last output/checkpoint-0/metadata)

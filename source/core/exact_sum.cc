@@ -27,13 +27,17 @@ namespace vofdem
         mantissa >>= -position;
         position = 0;
       }
-    const int               k       = position / 32;
-    const int               shift   = position % 32;
-    const unsigned __int128 shifted = static_cast<unsigned __int128>(mantissa) << shift;
-    const std::int64_t      sign    = x > 0 ? 1 : -1;
-    chunks[k] += sign * static_cast<std::int64_t>(shifted & 0xffffffffu);
-    chunks[k + 1] += sign * static_cast<std::int64_t>((shifted >> 32) & 0xffffffffu);
-    chunks[k + 2] += sign * static_cast<std::int64_t>(shifted >> 64);
+    const int k     = position / 32;
+    const int shift = position % 32;
+    // The 85-bit number mantissa * 2^shift in three 32-bit chunks.
+    const std::uint64_t mask   = 0xffffffffu;
+    const std::uint64_t low    = (mantissa << shift) & mask;
+    const std::uint64_t middle = (mantissa >> (32 - shift)) & mask;
+    const std::uint64_t high   = shift == 0 ? 0 : mantissa >> (64 - shift);
+    const std::int64_t  sign   = x > 0 ? 1 : -1;
+    chunks[k] += sign * static_cast<std::int64_t>(low);
+    chunks[k + 1] += sign * static_cast<std::int64_t>(middle);
+    chunks[k + 2] += sign * static_cast<std::int64_t>(high);
     if (++n_since_normalize == (1u << 30))
       normalize();
   }

@@ -453,6 +453,35 @@ namespace vofdem
   {
     TimerOutput::Scope       scope(context.timer, "particles: sort and account");
     const unsigned long long n_before = expected_count;
+
+    // A non-finite position means the motion diverged; say so before deal.II
+    // would silently lose the particle.
+    types::particle_index first_bad = numbers::invalid_unsigned_int;
+    unsigned int          n_bad     = 0;
+    for (const auto &particle : particle_handler)
+      {
+        const Point<dim> &x      = particle.get_location();
+        bool              finite = true;
+        for (unsigned int d = 0; d < dim; ++d)
+          finite = finite && std::isfinite(x[d]);
+        if (!finite)
+          {
+            first_bad = std::min(first_bad, particle.get_id());
+            ++n_bad;
+          }
+      }
+    n_bad = Utilities::MPI::sum(n_bad, context.mpi_communicator);
+    if (n_bad > 0)
+      {
+        first_bad = Utilities::MPI::min(first_bad, context.mpi_communicator);
+        std::ostringstream message;
+        message << "The run diverged at step " << context.time.step << " (t = " << context.time.time
+                << " s): " << n_bad << " particle(s) have a non-finite position after " << what
+                << " (first: particle " << first_bad << "). The last good checkpoint, if any, is "
+                << "kept in '" << context.output_directory << "'.";
+        throw RunError(message.str());
+      }
+
     particle_handler.sort_particles_into_subdomains_and_cells();
     check_count(what, n_before);
   }

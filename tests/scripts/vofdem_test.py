@@ -98,6 +98,8 @@ def main():
     p.add_argument("--exit-code", type=int, default=1)
     p.add_argument("--message", action="append", default=[])
     p.add_argument("--timeout", type=float, default=600)
+    p.add_argument("--file", action="append", default=[],
+                   help="files that must exist in the work folder afterwards (error tests)")
     p.add_argument("--touch", action="append", default=[],
                    help="files to create in the work folder first (error tests)")
     args = p.parse_args()
@@ -172,6 +174,10 @@ def main():
         for text in args.message:
             if text not in proc.stderr:
                 print("stderr lacks: %r" % text)
+                ok = False
+        for name in args.file:
+            if not os.path.exists(os.path.join(w, name)):
+                print("missing file after the failed run: %s" % name)
                 ok = False
         lines = [l for l in proc.stderr.splitlines() if l.startswith("vofdem:")]
         if len(lines) != 1:

@@ -29,7 +29,8 @@ main(int argc, char **argv)
   const unsigned int                       rank    = dealii::Utilities::MPI::this_mpi_process(comm);
   const unsigned int                       n_ranks = dealii::Utilities::MPI::n_mpi_processes(comm);
   if (rank != 0)
-    (void)std::freopen("/dev/null", "w", stdout);
+    if (std::freopen("/dev/null", "w", stdout) == nullptr)
+      return 1;
 
   // 1e16 + 1 - 1e16: plain summation in this order gives 0.
   std::printf("cancellation: %.17g (plain: %.17g)\n", sum_of({1e16, 1, -1e16}), 1e16 + 1 - 1e16);
