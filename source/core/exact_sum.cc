@@ -3,29 +3,30 @@
 #include <vofdem/core/input_error.h>
 
 #include <cmath>
+#include <cstring>
 
 namespace vofdem
 {
   void
   ExactSum::add(const double x)
   {
-    if (x == 0)
-      return;
-    if (!std::isfinite(x))
+    std::uint64_t bits;
+    std::memcpy(&bits, &x, sizeof(bits));
+    const std::uint64_t biased_exponent = (bits >> 52) & 0x7ff;
+    std::uint64_t       mantissa        = bits & ((std::uint64_t(1) << 52) - 1);
+    if (biased_exponent == 0x7ff)
       {
         ++n_non_finite; // the sum is NaN: statistics then stop the run
         return;
       }
-    int          exponent;
-    const double fraction = std::frexp(std::abs(x), &exponent); // |x| = fraction 2^exponent
-    // |x| = mantissa 2^(exponent - 53), mantissa < 2^53, exact.
-    auto mantissa = static_cast<std::uint64_t>(std::ldexp(fraction, 53));
-    int  position = exponent - 53 + 1074; // bit of the mantissa's last digit
-    if (position < 0)
+    if (biased_exponent == 0 && mantissa == 0)
+      return;
+    // |x| = mantissa 2^(position - 1074), exactly; subnormals have position 0.
+    int position = 0;
+    if (biased_exponent > 0)
       {
-        // subnormal: a multiple of 2^-1074, so the bits shifted out are zero
-        mantissa >>= -position;
-        position = 0;
+        mantissa |= std::uint64_t(1) << 52;
+        position = static_cast<int>(biased_exponent) - 1;
       }
     const int k     = position / 32;
     const int shift = position % 32;
@@ -34,7 +35,7 @@ namespace vofdem
     const std::uint64_t low    = (mantissa << shift) & mask;
     const std::uint64_t middle = (mantissa >> (32 - shift)) & mask;
     const std::uint64_t high   = shift == 0 ? 0 : mantissa >> (64 - shift);
-    const std::int64_t  sign   = x > 0 ? 1 : -1;
+    const std::int64_t  sign   = (bits >> 63) ? -1 : 1;
     chunks[k] += sign * static_cast<std::int64_t>(low);
     chunks[k + 1] += sign * static_cast<std::int64_t>(middle);
     chunks[k + 2] += sign * static_cast<std::int64_t>(high);
