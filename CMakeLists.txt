@@ -1,5 +1,5 @@
 # vofdem: a deal.II VOF-DEM solver for sediment erosion in free-surface flow.
-cmake_minimum_required(VERSION 3.13.4)
+cmake_minimum_required(VERSION 3.18)
 
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type: Release (default) or Debug" FORCE)

@@ -1,4 +1,4 @@
-// Scene files: two-pass reading, declarations of every module.
+// Scene files: reading in three passes, declarations of every module.
 #include <deal.II/base/exceptions.h>
 
 #include <vofdem/adaptivity/adaptivity.h>

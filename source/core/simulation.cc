@@ -474,6 +474,10 @@ namespace vofdem
             << std::endl;
     triangulation.load((dir / "triangulation").string());
 
+    check_input(states.size() == physics.size(),
+                "Resume: the checkpoint holds " + std::to_string(states.size()) +
+                  " physics, the scene has " + std::to_string(physics.size()) +
+                  "; the scene was changed since it was written. Resume with the same scene.");
     for (auto *p : physics)
       {
         check_input(states.count(p->name()) == 1,
@@ -488,6 +492,7 @@ namespace vofdem
     if (n_ranks != n_now)
       change_mesh(false);
     last_checkpoint_step = time.step;
+    resumed_step         = time.step;
     pcout << "Resumed from " << dir.string() << " at step " << time.step << ", t = " << time.time
           << " s." << std::endl;
   }
@@ -544,17 +549,6 @@ namespace vofdem
           << " MPI rank(s); output in '" << output.directory << "'" << std::endl;
 
     const std::string statistics_file = output.directory + "/statistics.csv";
-    if (output.overwrite && !checkpoint.resume &&
-        Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
-      {
-        // Only now, after every check of the scene passed, replace the old run.
-        std::error_code error;
-        for (const auto &entry : fs::directory_iterator(output.directory, error))
-          if (is_run_file(entry.path()))
-            fs::remove_all(entry.path(), error);
-      }
-    MPI_Barrier(mpi_communicator);
-
     if (checkpoint.resume)
       {
         read_checkpoint();
@@ -575,6 +569,17 @@ namespace vofdem
                 p->set_initial_conditions();
             }
         }
+        if (output.overwrite && !checkpoint.resume &&
+            Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+          {
+            // Only now, after every check of the scene passed, replace the old run.
+            std::error_code error;
+            for (const auto &entry : fs::directory_iterator(output.directory, error))
+              if (is_run_file(entry.path()))
+                fs::remove_all(entry.path(), error);
+          }
+        MPI_Barrier(mpi_communicator);
+
         statistics.open(statistics_file);
         add_statistics_row();
         write_output();
@@ -630,7 +635,7 @@ namespace vofdem
       written += output.format == "vtu" ? ", fields.pvd" : ", fields.xdmf";
     if (particles && output.write_particles)
       written += ", particles.pvd";
-    if (last_checkpoint_step == time.step)
+    if (last_checkpoint_step == time.step && time.step != resumed_step)
       written += ", checkpoint";
     pcout << "Finished at step " << time.step << ", t = " << time.time << " s. Results in '"
           << output.directory << "' (" << written << ")." << std::endl;

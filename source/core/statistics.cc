@@ -64,7 +64,18 @@ namespace vofdem
               {
                 if (line.empty())
                   continue;
-                const long long step = std::stoll(line.substr(0, line.find(',')));
+                long long step = -1;
+                try
+                  {
+                    step = std::stoll(line.substr(0, line.find(',')));
+                  }
+                catch (...)
+                  {
+                    problem = "Resume: " + filename +
+                              " has a line that does not start with a step number: '" +
+                              line.substr(0, 60) + "'.";
+                    break;
+                  }
                 if (step <= keep_until_step)
                   kept_lines.push_back(line);
               }

@@ -64,7 +64,7 @@ namespace vofdem
   public:
     virtual ~Physics() = default;
 
-    /** Short name, used in messages. */
+    /** Short unique name: used in messages and as the key of its state in checkpoints. */
     virtual std::string
     name() const = 0;
 

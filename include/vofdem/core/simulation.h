@@ -40,7 +40,7 @@ namespace vofdem
   class Simulation
   {
   public:
-    /** `subsection Load balancing` (and nothing else: modules declare their own). */
+    /** `subsection Load balancing` and `Mapping degree` of `subsection Mesh`. */
     static void
     declare_parameters(dealii::ParameterHandler &prm);
 
@@ -109,6 +109,7 @@ namespace vofdem
     double                         last_checkpoint_wall = 0;
     unsigned int                   last_checkpoint_step = static_cast<unsigned int>(-1);
     double                         run_start_time       = 0;
+    unsigned int                   resumed_step         = static_cast<unsigned int>(-1);
     double                         run_start_wall       = 0;
     unsigned int                   progress_decile      = 0;
     unsigned int                   last_progress_step   = static_cast<unsigned int>(-1);
