@@ -70,7 +70,10 @@ endfunction()
 
 # A scene test: run PRM on RANKS ranks, compare statistics.csv (less IGNORE columns) with OUTPUT.
 function(vofdem_scene_test NAME)
-  cmake_parse_arguments(T "" "PRM;RANKS;OUTPUT;IGNORE;TOLERANCES;LABEL" "" ${ARGN})
+  cmake_parse_arguments(T "" "PRM;RANKS;OUTPUT;IGNORE;TOLERANCES;LABEL;EVERY" "" ${ARGN})
+  if(NOT T_EVERY)
+    set(T_EVERY 1)
+  endif()
   if(NOT T_RANKS)
     set(T_RANKS 1)
   endif()
@@ -88,7 +91,7 @@ function(vofdem_scene_test NAME)
     COMMAND ${Python3_EXECUTABLE} ${VOFDEM_TEST_DRIVER} run --vofdem $<TARGET_FILE:vofdem>
       --prm ${_prm} --workdir ${CMAKE_CURRENT_BINARY_DIR}/work/${NAME} --ranks ${T_RANKS}
       --expected ${CMAKE_CURRENT_SOURCE_DIR}/${T_OUTPUT} --ignore ${T_IGNORE}
-      --tolerances "${T_TOLERANCES}")
+      --tolerances "${T_TOLERANCES}" --every ${T_EVERY})
   _vofdem_labels(${NAME} ${T_RANKS} ${T_LABEL})
 endfunction()
 

@@ -23,3 +23,5 @@ vofdem_error_test(bad_input/unknown_indicator PRM bad_input/unknown_indicator.pr
 vofdem_error_test(bad_input/unknown_subsection PRM bad_input/unknown_subsection.prm MESSAGE "Outptu" "Did you mean `Output`?" )
 vofdem_error_test(bad_input/wrong_number_of_components PRM bad_input/wrong_number_of_components.prm MESSAGE "has 1 components" "2 are needed" )
 vofdem_error_test(bad_input/diverging_run PRM bad_input/diverging_run.prm EXIT_CODE 2 MESSAGE "diverged at step 3" "non-finite position" FILE output/checkpoint.last output/checkpoint-0/metadata)
+vofdem_error_test(bad_input/dem_time_step_above_contact_limit PRM bad_input/dem_time_step_above_contact_limit.prm MESSAGE "`Time step` in `subsection DEM` is above the limit")
+vofdem_error_test(bad_input/dem_in_2d PRM bad_input/dem_in_2d.prm MESSAGE "needs `Dimension = 3`")

@@ -54,3 +54,9 @@ if(CLANG_FORMAT_EXECUTABLE)
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(format/clang_format PROPERTIES LABELS quick)
 endif()
+
+# --- DEM -----------------------------------------------------------------------------
+vofdem_scene_test(scenes/dem_bounce PRM scenes/dem_bounce.prm OUTPUT scenes/dem_bounce.output
+  EVERY 200)
+vofdem_scene_test(scenes/dem_settle PRM scenes/dem_settle.prm RANKS 2 OUTPUT scenes/dem_settle.output
+  IGNORE "wall_time,cells,dofs" EVERY 250)

@@ -7,6 +7,7 @@
 #include <vofdem/core/parameters.h>
 #include <vofdem/core/scene.h>
 #include <vofdem/core/simulation.h>
+#include <vofdem/dem/dem_solver.h>
 #include <vofdem/particles/particle_system.h>
 #include <vofdem/physics/scalar_field.h>
 
@@ -38,6 +39,7 @@ namespace vofdem
       Adaptivity<dim>::declare_parameters(prm);
       ParticleSystem<dim>::declare_parameters(prm);
       ScalarField<dim>::declare_parameters(prm);
+      DEMSolver<dim>::declare_parameters(prm);
 
       prm.enter_subsection("Boundary conditions");
       for (const auto &name : boundary_names)

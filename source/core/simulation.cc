@@ -5,6 +5,7 @@
 
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/simulation.h>
+#include <vofdem/dem/dem_solver.h>
 #include <vofdem/particles/particle_system.h>
 #include <vofdem/physics/scalar_field.h>
 
@@ -236,6 +237,16 @@ namespace vofdem
         particles = std::make_unique<ParticleSystem<dim>>(ctx);
         particles->parse_parameters(prm);
         physics.push_back(particles.get());
+      }
+    if (DEMSolver<dim>::enabled(prm))
+      {
+        check_input(particles != nullptr,
+                    "`subsection DEM` is enabled, but the scene has no particles: set "
+                    "`Enabled = true` in `subsection Particles`.");
+        auto dem = std::make_unique<DEMSolver<dim>>(context(), *particles);
+        dem->parse_parameters(prm);
+        physics.push_back(dem.get());
+        owned_physics.push_back(std::move(dem));
       }
     if (ScalarField<dim>::enabled(prm))
       {

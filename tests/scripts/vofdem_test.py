@@ -48,13 +48,16 @@ def directory_override(name):
     return ["subsection Output", "  set Directory = %s" % name, "end"]
 
 
-def reduce_statistics(csv_file, ignore, out_file):
+def reduce_statistics(csv_file, ignore, out_file, every=1):
+    """The table less the ignored columns; with every > 1 only the steps that are
+    multiples of it, and the last one (long DEM runs)."""
     with open(csv_file) as f:
         rows = list(csv.reader(f))
     header = rows[0]
     keep = [i for i, name in enumerate(header) if name not in ignore]
+    body = [r for k, r in enumerate(rows[1:]) if int(r[0]) % every == 0 or k == len(rows) - 2]
     with open(out_file, "w") as f:
-        for row in rows:
+        for row in [header] + body:
             f.write(" ".join(row[i] for i in keep) + "\n")
 
 
@@ -95,6 +98,7 @@ def main():
     p.add_argument("--ignore", default="wall_time")
     p.add_argument("--tolerances", default="-r 1e-8 -a 1e-12")
     p.add_argument("--split-step", type=int, default=0)
+    p.add_argument("--every", type=int, default=1)
     p.add_argument("--exit-code", type=int, default=1)
     p.add_argument("--message", action="append", default=[])
     p.add_argument("--timeout", type=float, default=600)
@@ -112,7 +116,7 @@ def main():
         write_scene(scene, args.prm, directory_override("output"))
         run_or_fail(args, w, scene, args.ranks)
         table = os.path.join(w, "statistics.txt")
-        reduce_statistics(os.path.join(w, "output", "statistics.csv"), ignore, table)
+        reduce_statistics(os.path.join(w, "output", "statistics.csv"), ignore, table, args.every)
         if os.environ.get("VOFDEM_UPDATE_EXPECTED"):
             shutil.copy(table, args.expected)
             print("wrote", args.expected)

@@ -120,6 +120,38 @@ namespace vofdem
       return particle_handler;
     }
 
+    /** What particles do at each boundary id. */
+    const std::map<dealii::types::boundary_id, ParticleBoundary> &
+    boundary_conditions() const
+    {
+      return boundary_types;
+    }
+
+    unsigned int
+    velocity_slot() const
+    {
+      return velocity_index;
+    }
+
+    unsigned int
+    diameter_slot() const
+    {
+      return diameter_index;
+    }
+
+    double
+    particle_density() const
+    {
+      return density;
+    }
+
+    /** Let a physics (DEM) move the particles: no prescribed motion then. */
+    bool
+    has_prescribed_motion() const
+    {
+      return motion == "prescribed velocity";
+    }
+
     const dealii::Particles::ParticleHandler<dim> &
     handler() const
     {

@@ -1,0 +1,148 @@
+// The DEM: soft-sphere grains on the simulation's ParticleHandler, moved by velocity Verlet
+// under gravity, contacts (Verlet half-lists from bins independent of the fluid cells) and
+// planar walls.
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <deal.II/particles/particle_iterator.h>
+
+#include <vofdem/core/physics.h>
+#include <vofdem/dem/contact_laws.h>
+
+#include <memory>
+#include <vector>
+
+namespace vofdem
+{
+  template <int dim>
+  class ParticleSystem;
+
+  /**
+   * `subsection DEM`. 3D only. Newton's third law is used within a rank (half
+   * lists); a pair of a local and a ghost grain is computed on both ranks, each
+   * for its own grain, with its own copy of the tangential history.
+   */
+  template <int dim>
+  class DEMSolver : public Physics<dim>
+  {
+  public:
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+
+    static bool
+    enabled(dealii::ParameterHandler &prm);
+
+    /** Adds the DEM's property slots to `particles`, which must not be initialised yet. */
+    DEMSolver(const SimulationContext<dim> &context, ParticleSystem<dim> &particles);
+
+    ~DEMSolver() override;
+
+    void
+    parse_parameters(dealii::ParameterHandler &prm);
+
+    std::string
+    name() const override
+    {
+      return "dem";
+    }
+
+    void
+    set_initial_conditions() override;
+
+    double
+    maximum_time_step() const override
+    {
+      return time_step;
+    }
+
+    void
+    advance() override;
+
+    void
+    finish_mesh_change() override;
+
+    void
+    deserialize() override;
+
+    std::string
+    save_state() const override;
+
+    void
+    load_state(const std::string &state) override;
+
+    void
+    add_statistics(Statistics &statistics) override;
+
+  private:
+    struct Pair
+    {
+      unsigned int                  i, j;       // indices into `grains`
+      dealii::types::particle_index id_i, id_j; // their ids, to carry the history
+      bool                          j_local;    // j is owned here: apply the reaction too
+      DEM::Vector3                  history;    // tangential spring
+    };
+
+    struct Wall
+    {
+      DEM::Vector3 point;    // on the plane
+      DEM::Vector3 normal;   // into the domain
+      bool         friction; // wall (true) or symmetry (false)
+      unsigned int boundary;
+    };
+
+    struct WallContact
+    {
+      unsigned int                  grain, wall;
+      dealii::types::particle_index id;
+      DEM::Vector3                  history;
+    };
+
+    void
+    find_walls();
+
+    /** Sort, exchange ghosts, rebuild the bins and the pair list, carry the histories. */
+    void
+    rebuild();
+
+    void
+    compute_forces();
+
+    template <typename Law>
+    void
+    compute_forces_with();
+
+    SimulationContext<dim> context;
+    ParticleSystem<dim>   &particles;
+
+    // parameters
+    std::string       law;
+    DEM::Material     material;
+    DEM::MaterialPair pair;
+    DEM::MaterialPair wall_pair;
+    DEM::MaterialPair symmetry_pair;
+    DEM::Vector3      gravity;
+    double            time_step        = 1e-5;
+    double            skin             = 5e-4;
+    double            contact_fraction = 0.2;
+
+    // slots
+    unsigned int velocity = 0, omega = 0, force = 0, torque = 0, diameter = 0;
+
+    // the grains this rank sees: locally owned first, then ghosts
+    std::vector<dealii::Particles::ParticleIterator<dim>> grains;
+    unsigned int                                          n_local = 0;
+    std::vector<DEM::Vector3>                             position_at_rebuild;
+    std::vector<Pair>                                     pairs;
+    std::vector<Wall>                                     walls;
+    std::vector<WallContact>                              wall_contacts;
+    bool                                                  needs_rebuild = true;
+    /** Histories from a checkpoint, for the first rebuild after it. */
+    std::string restored_state;
+
+    // statistics of the last force computation
+    unsigned long long n_contacts  = 0;
+    double             max_overlap = 0;
+    unsigned long long n_rebuilds  = 0;
+  };
+} // namespace vofdem

@@ -1,0 +1,702 @@
+// The DEM time step: velocity Verlet, Verlet half-lists from bins, contacts and planar walls.
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/timer.h>
+
+#include <deal.II/distributed/tria.h>
+
+#include <deal.II/particles/particle_handler.h>
+
+#include <vofdem/core/exact_sum.h>
+#include <vofdem/core/input_error.h>
+#include <vofdem/core/mesh.h>
+#include <vofdem/core/parameters.h>
+#include <vofdem/core/statistics.h>
+#include <vofdem/dem/dem_solver.h>
+#include <vofdem/particles/particle_system.h>
+
+#include <boost/archive/text_iarchive.hpp>
+#include <boost/archive/text_oarchive.hpp>
+#include <boost/serialization/unordered_map.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <unordered_map>
+
+namespace vofdem
+{
+  using namespace dealii;
+  using DEM::Vector3;
+
+  namespace
+  {
+    const std::string where = "subsection DEM";
+
+    template <int dim>
+    Vector3
+    to3(const Point<dim> &p)
+    {
+      Vector3 v;
+      for (unsigned int d = 0; d < dim; ++d)
+        v[d] = p[d];
+      return v;
+    }
+
+    template <int dim>
+    Point<dim>
+    from3(const Vector3 &v)
+    {
+      Point<dim> p;
+      for (unsigned int d = 0; d < dim; ++d)
+        p[d] = v[d];
+      return p;
+    }
+
+    Vector3
+    slot(const ArrayView<const double> &props, const unsigned int first)
+    {
+      return Vector3({props[first], props[first + 1], props[first + 2]});
+    }
+
+    void
+    add_to(const ArrayView<double> &props, const unsigned int first, const Vector3 &v)
+    {
+      for (unsigned int d = 0; d < 3; ++d)
+        props[first + d] += v[d];
+    }
+
+    /** Key of a pair of grain ids, the smaller first. */
+    std::uint64_t
+    pair_key(const types::particle_index a, const types::particle_index b)
+    {
+      const std::uint64_t lo = std::min(a, b), hi = std::max(a, b);
+      return (hi << 32) | lo;
+    }
+
+    struct Histories
+    {
+      // oriented from the smaller id to the larger one
+      std::unordered_map<std::uint64_t, std::array<double, 3>> grains;
+      // grain id * 64 + wall index
+      std::unordered_map<std::uint64_t, std::array<double, 3>> walls;
+
+      template <class Archive>
+      void
+      serialize(Archive &ar, const unsigned int)
+      {
+        ar &grains &walls;
+      }
+    };
+
+    std::array<double, 3>
+    as_array(const Vector3 &v)
+    {
+      return {{v[0], v[1], v[2]}};
+    }
+
+    Vector3
+    as_vector(const std::array<double, 3> &a)
+    {
+      return Vector3({a[0], a[1], a[2]});
+    }
+
+  } // namespace
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::declare_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("DEM");
+    prm.declare_entry("Enabled",
+                      "false",
+                      Patterns::Bool(),
+                      "Move the particles as soft-sphere grains (3D; `Motion = none` in "
+                      "`subsection Particles`; their `Density` and `Diameter` are the grains').");
+    prm.declare_entry("Contact law",
+                      "linear",
+                      Patterns::Selection("linear|hertz"),
+                      "`linear`: spring-dashpot with LIGGGHTS `hooke` stiffness from Y*, R*, m* "
+                      "and `Characteristic velocity` (seed Table 1). `hertz`: Hertz-Mindlin. "
+                      "Both with tangential history, Coulomb limit and CDT rolling torque "
+                      "(doc/models.md).");
+    prm.declare_entry("Young's modulus", "5e6", Patterns::Double(0.), "Y of the grains (Pa).");
+    prm.declare_entry("Poisson ratio", "0.3", Patterns::Double(-1., 0.5), "nu of the grains.");
+    prm.declare_entry("Restitution", "0.9", Patterns::Double(0., 1.), "e, in (0, 1].");
+    prm.declare_entry("Friction", "0.5", Patterns::Double(0.), "Sliding friction mu.");
+    prm.declare_entry("Rolling friction",
+                      "0.01",
+                      Patterns::Double(0.),
+                      "mu_r of the constant directional torque (seed: 0.01).");
+    prm.declare_entry("Characteristic velocity",
+                      "1.5",
+                      Patterns::Double(0.),
+                      "v_c of the linear law's stiffness (m/s), as LIGGGHTS `hooke`; also the "
+                      "impact speed of the Hertz contact-time check.");
+    prm.declare_entry("Gravity", "0, 0, -9.81", Patterns::Anything(), "g (m/s^2).");
+    prm.declare_entry("Time step", "1e-5", Patterns::Double(0.), "DEM time step (s).");
+    prm.declare_entry("Contact time fraction",
+                      "0.2",
+                      Patterns::Double(0., 1.),
+                      "Largest allowed `Time step` as a fraction of the contact time.");
+    prm.declare_entry("Skin",
+                      "5e-4",
+                      Patterns::Double(0.),
+                      "Neighbour-list skin (m): lists are rebuilt when a grain moved skin/2.");
+    prm.leave_subsection();
+  }
+
+
+
+  template <int dim>
+  bool
+  DEMSolver<dim>::enabled(ParameterHandler &prm)
+  {
+    prm.enter_subsection("DEM");
+    const bool result = prm.get_bool("Enabled");
+    prm.leave_subsection();
+    return result;
+  }
+
+
+
+  template <int dim>
+  DEMSolver<dim>::DEMSolver(const SimulationContext<dim> &context, ParticleSystem<dim> &particles)
+      : context(context)
+      , particles(particles)
+  {
+    check_input(dim == 3, "`Enabled = true` in `subsection DEM` needs `Dimension = 3`.");
+    velocity = particles.velocity_slot();
+    diameter = particles.diameter_slot();
+    omega    = particles.layout().add("angular_velocity", 3, true);
+    force    = particles.layout().add("force", 3, true);
+    torque   = particles.layout().add("torque", 3, true);
+  }
+
+
+
+  template <int dim>
+  DEMSolver<dim>::~DEMSolver() = default;
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::parse_parameters(ParameterHandler &prm)
+  {
+    check_input(!particles.has_prescribed_motion(),
+                "`subsection DEM` is enabled: set `Motion = none` in `subsection Particles` "
+                "(the DEM moves the grains).");
+    prm.enter_subsection("DEM");
+    law                        = prm.get("Contact law");
+    material.youngs_modulus    = get_positive(prm, "Young's modulus", where);
+    material.poisson_ratio     = prm.get_double("Poisson ratio");
+    material.density           = particles.particle_density();
+    const double   restitution = get_positive(prm, "Restitution", where);
+    const double   friction    = prm.get_double("Friction");
+    const double   rolling     = prm.get_double("Rolling friction");
+    const double   char_speed  = get_positive(prm, "Characteristic velocity", where);
+    const Point<3> g           = get_point<3>(prm, "Gravity", where);
+    gravity                    = Vector3({g[0], g[1], g[2]});
+    time_step                  = get_positive(prm, "Time step", where);
+    contact_fraction           = get_positive(prm, "Contact time fraction", where);
+    skin                       = get_positive(prm, "Skin", where);
+    prm.leave_subsection();
+
+    pair = DEM::MaterialPair::make(material, material, restitution, friction, rolling, char_speed);
+    wall_pair                      = pair;
+    symmetry_pair                  = pair;
+    symmetry_pair.friction         = 0;
+    symmetry_pair.rolling_friction = 0;
+
+    // dt against the contact time of two grains of the insertion diameter.
+    prm.enter_subsection("Particles");
+    const double d = prm.get_double("Diameter");
+    prm.leave_subsection();
+    const double       m  = material.density * M_PI * d * d * d / 6;
+    const double       tc = law == "hertz" ?
+                              DEM::HertzMindlin::contact_time(pair, d / 4, m / 2, char_speed) :
+                              DEM::LinearSpringDashpot::contact_time(pair, d / 4, m / 2, char_speed);
+    std::ostringstream limit;
+    limit << contact_fraction * tc;
+    check_input(time_step <= contact_fraction * tc,
+                "`Time step` in `" + where + "` is above the limit " + limit.str() +
+                  " s (`Contact time fraction` times the contact time " + std::to_string(tc) +
+                  " s of two grains of `Diameter`): reduce it.");
+
+    find_walls();
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::find_walls()
+  {
+    // Every boundary where grains are kept in must be one plane (curved walls,
+    // such as the weir, come with the DEM's next increment).
+    walls.clear();
+    for (const auto &[id, type] : particles.boundary_conditions())
+      {
+        if (type == ParticleBoundary::outflow)
+          continue;
+        bool found = false, planar = true;
+        Wall wall;
+        for (const auto &cell : context.triangulation.active_cell_iterators())
+          for (const auto &face : cell->face_iterators())
+            if (face->at_boundary() && face->boundary_id() == id)
+              {
+                const Vector3 c = to3<dim>(face->center());
+                Vector3       n;
+                if constexpr (dim == 3)
+                  n = cross_product_3d(to3<dim>(face->vertex(3)) - to3<dim>(face->vertex(0)),
+                                       to3<dim>(face->vertex(2)) - to3<dim>(face->vertex(1)));
+                n /= n.norm();
+                if ((to3<dim>(cell->center()) - c) * n < 0)
+                  n *= -1;
+                if (!found)
+                  {
+                    wall  = Wall{c, n, type == ParticleBoundary::wall, id};
+                    found = true;
+                  }
+                else if (std::abs((c - wall.point) * wall.normal) > 1e-9 * (1 + c.norm()) ||
+                         (n - wall.normal).norm() > 1e-9)
+                  planar = false;
+              }
+        const bool any = Utilities::MPI::logical_or(found, context.mpi_communicator);
+        planar         = !Utilities::MPI::logical_or(!planar, context.mpi_communicator);
+        check_input(planar,
+                    "Boundary '" + context.boundaries.names.at(id) +
+                      "' is not one plane; the DEM supports planar walls only so far. Make it "
+                      "`Particles = outflow`, or use a box mesh.");
+        if (any)
+          {
+            // The rank that owns a face of it broadcasts the plane.
+            int owner =
+              found ? static_cast<int>(Utilities::MPI::this_mpi_process(context.mpi_communicator)) :
+                      -1;
+            owner = Utilities::MPI::max(owner, context.mpi_communicator);
+            std::array<double, 6> data{{wall.point[0],
+                                        wall.point[1],
+                                        wall.point[2],
+                                        wall.normal[0],
+                                        wall.normal[1],
+                                        wall.normal[2]}};
+            data = Utilities::MPI::broadcast(context.mpi_communicator, data, owner);
+            walls.push_back(Wall{Vector3({data[0], data[1], data[2]}),
+                                 Vector3({data[3], data[4], data[5]}),
+                                 type == ParticleBoundary::wall,
+                                 id});
+          }
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::set_initial_conditions()
+  {
+    needs_rebuild = true;
+    rebuild();
+    compute_forces();
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::rebuild()
+  {
+    TimerOutput::Scope scope(context.timer, "dem: neighbour lists");
+    auto              &handler = particles.handler();
+
+    // Keep the tangential histories by grain ids across the rebuild.
+    // (The ids were stored at the last rebuild: after a mesh change the old
+    // particle iterators are no longer valid.)
+    Histories old;
+    if (!restored_state.empty())
+      {
+        std::istringstream            in(restored_state);
+        boost::archive::text_iarchive archive(in);
+        archive >> old;
+        restored_state.clear();
+      }
+    for (const auto &p : pairs)
+      if (p.history.norm_square() > 0)
+        old.grains[pair_key(p.id_i, p.id_j)] = as_array(p.id_i < p.id_j ? p.history : -p.history);
+    for (const auto &w : wall_contacts)
+      if (w.history.norm_square() > 0)
+        old.walls[std::uint64_t(w.id) * 64 + w.wall] = as_array(w.history);
+
+    particles.sort_and_account("DEM motion");
+    handler.exchange_ghost_particles(true);
+
+    grains.clear();
+    for (auto it = handler.begin(); it != handler.end(); ++it)
+      grains.push_back(it);
+    n_local = grains.size();
+    for (auto it = handler.begin_ghost(); it != handler.end_ghost(); ++it)
+      grains.push_back(it);
+
+    position_at_rebuild.resize(n_local);
+    double d_max = 0;
+    for (unsigned int k = 0; k < grains.size(); ++k)
+      d_max = std::max(d_max, grains[k]->get_properties()[diameter]);
+    d_max = Utilities::MPI::max(d_max, context.mpi_communicator);
+    for (unsigned int k = 0; k < n_local; ++k)
+      position_at_rebuild[k] = to3<dim>(grains[k]->get_location());
+
+    // Bins of d_max + skin over the grains this rank sees.
+    const double bin = d_max + skin;
+    Vector3      lo, hi;
+    for (unsigned int d = 0; d < 3; ++d)
+      {
+        lo[d] = std::numeric_limits<double>::max();
+        hi[d] = -lo[d];
+      }
+    std::vector<Vector3> x(grains.size());
+    for (unsigned int k = 0; k < grains.size(); ++k)
+      {
+        x[k] = to3<dim>(grains[k]->get_location());
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            lo[d] = std::min(lo[d], x[k][d]);
+            hi[d] = std::max(hi[d], x[k][d]);
+          }
+      }
+    std::array<unsigned int, 3> n_bins{{1, 1, 1}};
+    if (!grains.empty())
+      for (unsigned int d = 0; d < 3; ++d)
+        n_bins[d] = 1 + static_cast<unsigned int>((hi[d] - lo[d]) / bin);
+    const auto bin_of = [&](const Vector3 &p, const unsigned int d) {
+      return std::min(n_bins[d] - 1, static_cast<unsigned int>((p[d] - lo[d]) / bin));
+    };
+    const std::size_t         n_total_bins = std::size_t(n_bins[0]) * n_bins[1] * n_bins[2];
+    std::vector<unsigned int> start(n_total_bins + 1, 0), members(grains.size());
+    std::vector<unsigned int> bin_index(grains.size());
+    for (unsigned int k = 0; k < grains.size(); ++k)
+      {
+        bin_index[k] =
+          (bin_of(x[k], 2) * n_bins[1] + bin_of(x[k], 1)) * n_bins[0] + bin_of(x[k], 0);
+        ++start[bin_index[k] + 1];
+      }
+    for (std::size_t b = 0; b < n_total_bins; ++b)
+      start[b + 1] += start[b];
+    {
+      std::vector<unsigned int> fill(start.begin(), start.end() - 1);
+      for (unsigned int k = 0; k < grains.size(); ++k)
+        members[fill[bin_index[k]]++] = k;
+    }
+
+    pairs.clear();
+    for (unsigned int i = 0; i < n_local; ++i)
+      {
+        const double r_i = 0.5 * grains[i]->get_properties()[diameter];
+        const int    bx = bin_of(x[i], 0), by = bin_of(x[i], 1), bz = bin_of(x[i], 2);
+        for (int kz = std::max(0, bz - 1); kz <= std::min<int>(n_bins[2] - 1, bz + 1); ++kz)
+          for (int ky = std::max(0, by - 1); ky <= std::min<int>(n_bins[1] - 1, by + 1); ++ky)
+            for (int kx = std::max(0, bx - 1); kx <= std::min<int>(n_bins[0] - 1, bx + 1); ++kx)
+              {
+                const std::size_t b = (std::size_t(kz) * n_bins[1] + ky) * n_bins[0] + kx;
+                for (unsigned int m = start[b]; m < start[b + 1]; ++m)
+                  {
+                    const unsigned int j     = members[m];
+                    const bool         local = j < n_local;
+                    if (j == i || (local && j < i))
+                      continue;
+                    const double r_j   = 0.5 * grains[j]->get_properties()[diameter];
+                    const double reach = r_i + r_j + skin;
+                    if ((x[j] - x[i]).norm_square() > reach * reach)
+                      continue;
+                    const auto a = grains[i]->get_id(), c = grains[j]->get_id();
+                    Pair       p{i, j, a, c, local, Vector3()};
+                    const auto h = old.grains.find(pair_key(a, c));
+                    if (h != old.grains.end())
+                      p.history = a < c ? as_vector(h->second) : -as_vector(h->second);
+                    pairs.push_back(p);
+                  }
+              }
+      }
+
+    wall_contacts.clear();
+    for (unsigned int i = 0; i < n_local; ++i)
+      {
+        const double r_i = 0.5 * grains[i]->get_properties()[diameter];
+        for (unsigned int w = 0; w < walls.size(); ++w)
+          if ((x[i] - walls[w].point) * walls[w].normal < r_i + skin)
+            {
+              WallContact c{i, w, grains[i]->get_id(), Vector3()};
+              const auto  h = old.walls.find(std::uint64_t(c.id) * 64 + w);
+              if (h != old.walls.end())
+                c.history = as_vector(h->second);
+              wall_contacts.push_back(c);
+            }
+      }
+    needs_rebuild = false;
+    ++n_rebuilds;
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::compute_forces()
+  {
+    TimerOutput::Scope scope(context.timer, "dem: forces");
+    if (law == "hertz")
+      compute_forces_with<DEM::HertzMindlin>();
+    else
+      compute_forces_with<DEM::LinearSpringDashpot>();
+  }
+
+
+
+  template <int dim>
+  template <typename Law>
+  void
+  DEMSolver<dim>::compute_forces_with()
+  {
+    const double dt  = context.time.dt;
+    const double rho = material.density;
+    n_contacts       = 0;
+    max_overlap      = 0;
+
+    for (unsigned int k = 0; k < n_local; ++k)
+      {
+        const auto    props  = grains[k]->get_properties();
+        const double  d      = props[diameter];
+        const Vector3 weight = (rho * M_PI * d * d * d / 6) * gravity;
+        for (unsigned int c = 0; c < 3; ++c)
+          {
+            props[force + c]  = weight[c];
+            props[torque + c] = 0;
+          }
+      }
+
+    for (auto &p : pairs)
+      {
+        const auto    pi = grains[p.i]->get_properties();
+        const auto    pj = grains[p.j]->get_properties();
+        const Vector3 d =
+          to3<dim>(grains[p.j]->get_location()) - to3<dim>(grains[p.i]->get_location());
+        const double r_i = 0.5 * pi[diameter], r_j = 0.5 * pj[diameter];
+        const double distance = d.norm();
+        const double overlap  = r_i + r_j - distance;
+        if (overlap <= 0)
+          {
+            p.history = Vector3();
+            continue;
+          }
+        const Vector3 n     = d / distance;
+        const double  arm_i = r_i - 0.5 * overlap, arm_j = r_j - 0.5 * overlap;
+        const Vector3 w_i = slot(pi, omega), w_j = slot(pj, omega);
+        const Vector3 u =
+          slot(pi, velocity) - slot(pj, velocity) + cross_product_3d(arm_i * w_i + arm_j * w_j, n);
+        const double            m_i = rho * M_PI * 8 * r_i * r_i * r_i / 6;
+        const double            m_j = rho * M_PI * 8 * r_j * r_j * r_j / 6;
+        const DEM::ContactForce f   = DEM::contact_force<Law>(pair,
+                                                            r_i * r_j / (r_i + r_j),
+                                                            m_i * m_j / (m_i + m_j),
+                                                            n,
+                                                            overlap,
+                                                            u,
+                                                            w_i - w_j,
+                                                            p.history,
+                                                            dt,
+                                                            arm_i,
+                                                            arm_j);
+        add_to(pi, force, f.force_on_i);
+        add_to(pi, torque, f.torque_on_i);
+        if (p.j_local)
+          {
+            add_to(pj, force, -f.force_on_i);
+            add_to(pj, torque, f.torque_on_j);
+          }
+        ++n_contacts;
+        max_overlap = std::max(max_overlap, overlap);
+      }
+
+    for (auto &c : wall_contacts)
+      {
+        const auto   props = grains[c.grain]->get_properties();
+        const Wall  &wall  = walls[c.wall];
+        const double r     = 0.5 * props[diameter];
+        const double gap   = (to3<dim>(grains[c.grain]->get_location()) - wall.point) * wall.normal;
+        const double overlap = r - gap;
+        if (overlap <= 0)
+          {
+            c.history = Vector3();
+            continue;
+          }
+        const Vector3           n   = -wall.normal; // from the grain to the wall
+        const double            arm = r - overlap;
+        const Vector3           w   = slot(props, omega);
+        const Vector3           u   = slot(props, velocity) + cross_product_3d(arm * w, n);
+        const double            m   = rho * M_PI * 8 * r * r * r / 6;
+        const DEM::ContactForce f =
+          DEM::contact_force<Law>(wall.friction ? wall_pair : symmetry_pair,
+                                  r,
+                                  m,
+                                  n,
+                                  overlap,
+                                  u,
+                                  w,
+                                  c.history,
+                                  dt,
+                                  arm,
+                                  0.);
+        add_to(props, force, f.force_on_i);
+        add_to(props, torque, f.torque_on_i);
+        ++n_contacts;
+        max_overlap = std::max(max_overlap, overlap);
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::advance()
+  {
+    const double dt       = context.time.dt;
+    const double rho      = material.density;
+    double       max_move = 0;
+    {
+      TimerOutput::Scope scope(context.timer, "dem: integration");
+      for (unsigned int k = 0; k < n_local; ++k)
+        {
+          const auto   props = grains[k]->get_properties();
+          const double d     = props[diameter];
+          const double m     = rho * M_PI * d * d * d / 6;
+          const double I     = 0.1 * m * d * d;
+          Vector3      x     = to3<dim>(grains[k]->get_location());
+          for (unsigned int c = 0; c < 3; ++c)
+            {
+              props[velocity + c] += 0.5 * dt / m * props[force + c];
+              props[omega + c] += 0.5 * dt / I * props[torque + c];
+              x[c] += dt * props[velocity + c];
+            }
+          grains[k]->set_location(from3<dim>(x));
+          max_move = std::max(max_move, (x - position_at_rebuild[k]).norm_square());
+        }
+    }
+    max_move = std::sqrt(Utilities::MPI::max(max_move, context.mpi_communicator));
+    if (needs_rebuild || max_move > 0.5 * skin)
+      rebuild();
+    else
+      {
+        TimerOutput::Scope scope(context.timer, "dem: ghost update");
+        particles.handler().update_ghost_particles();
+      }
+
+    compute_forces();
+
+    TimerOutput::Scope scope(context.timer, "dem: integration");
+    for (unsigned int k = 0; k < n_local; ++k)
+      {
+        const auto   props = grains[k]->get_properties();
+        const double d     = props[diameter];
+        const double m     = rho * M_PI * d * d * d / 6;
+        const double I     = 0.1 * m * d * d;
+        for (unsigned int c = 0; c < 3; ++c)
+          {
+            props[velocity + c] += 0.5 * dt / m * props[force + c];
+            props[omega + c] += 0.5 * dt / I * props[torque + c];
+          }
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::finish_mesh_change()
+  {
+    // The particle iterators changed: rebuild the lists (histories are kept by id).
+    rebuild();
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::deserialize()
+  {
+    pairs.clear();
+    wall_contacts.clear();
+    grains.clear();
+    rebuild();
+  }
+
+
+
+  template <int dim>
+  std::string
+  DEMSolver<dim>::save_state() const
+  {
+    Histories h;
+    for (const auto &p : pairs)
+      if (p.history.norm_square() > 0)
+        h.grains[pair_key(p.id_i, p.id_j)] = as_array(p.id_i < p.id_j ? p.history : -p.history);
+    for (const auto &w : wall_contacts)
+      if (w.history.norm_square() > 0)
+        h.walls[std::uint64_t(w.id) * 64 + w.wall] = as_array(w.history);
+    // Each rank saves its own part; rank 0 writes the metadata, so gather them.
+    const auto all = Utilities::MPI::gather(context.mpi_communicator, h, 0);
+    Histories  merged;
+    for (const auto &part : all)
+      {
+        merged.grains.insert(part.grains.begin(), part.grains.end());
+        merged.walls.insert(part.walls.begin(), part.walls.end());
+      }
+    std::ostringstream            out;
+    boost::archive::text_oarchive archive(out);
+    archive << merged << n_rebuilds;
+    return out.str();
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::load_state(const std::string &state)
+  {
+    // Keep the histories until the first rebuild after the particles are back.
+    std::istringstream            in(state);
+    boost::archive::text_iarchive archive(in);
+    Histories                     h;
+    archive >> h >> n_rebuilds;
+    std::ostringstream            out;
+    boost::archive::text_oarchive histories(out);
+    histories << h;
+    restored_state = out.str();
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::add_statistics(Statistics &statistics)
+  {
+    std::vector<ExactSum> rotational(1);
+    const double          rho = material.density;
+    for (unsigned int k = 0; k < n_local; ++k)
+      {
+        const auto    props = grains[k]->get_properties();
+        const double  d     = props[diameter];
+        const double  I     = 0.1 * rho * M_PI * d * d * d / 6 * d * d;
+        const Vector3 w     = slot(props, omega);
+        rotational[0] += 0.5 * I * (w * w);
+      }
+    ExactSum::reduce(rotational, context.mpi_communicator);
+    statistics.add_integer("contacts", Utilities::MPI::sum(n_contacts, context.mpi_communicator));
+    statistics.add("particle_rotational_energy", rotational[0].value());
+    statistics.add("max_overlap", Utilities::MPI::max(max_overlap, context.mpi_communicator));
+    statistics.add_integer("dem_list_rebuilds", n_rebuilds);
+  }
+
+  template class DEMSolver<2>;
+  template class DEMSolver<3>;
+} // namespace vofdem
