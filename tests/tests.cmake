@@ -60,3 +60,5 @@ vofdem_scene_test(scenes/dem_bounce PRM scenes/dem_bounce.prm OUTPUT scenes/dem_
   EVERY 200)
 vofdem_scene_test(scenes/dem_settle PRM scenes/dem_settle.prm RANKS 2 OUTPUT scenes/dem_settle.output
   IGNORE "wall_time,cells,dofs" EVERY 250)
+vofdem_restart_test(scenes/dem_restart_np1 PRM scenes/dem_restart.prm RANKS 1 SPLIT_STEP 2000)
+vofdem_restart_test(scenes/dem_restart_np2 PRM scenes/dem_restart.prm RANKS 2 SPLIT_STEP 2000)

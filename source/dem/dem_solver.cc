@@ -622,12 +622,25 @@ namespace vofdem
 
   template <int dim>
   void
+  DEMSolver<dim>::prepare_for_serialization()
+  {
+    rebuild();
+  }
+
+
+
+  template <int dim>
+  void
   DEMSolver<dim>::deserialize()
   {
+    // The lists as they were after the checkpoint's own rebuild (which the
+    // count already holds).
     pairs.clear();
     wall_contacts.clear();
     grains.clear();
+    const auto count = n_rebuilds;
     rebuild();
+    n_rebuilds = count;
   }
 
 

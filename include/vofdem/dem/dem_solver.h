@@ -62,6 +62,13 @@ namespace vofdem
     void
     finish_mesh_change() override;
 
+    /**
+     * Rebuild the lists before a checkpoint, so that a resumed run, which
+     * rebuilds after loading, continues with the very same lists.
+     */
+    void
+    prepare_for_serialization() override;
+
     void
     deserialize() override;
 
