@@ -458,61 +458,96 @@ namespace vofdem
   void
   DEMSolver<dim>::compute_forces_with()
   {
-    const double dt  = context.time.dt;
-    const double rho = material.density;
-    n_contacts       = 0;
-    max_overlap      = 0;
+    const double       dt  = context.time.dt;
+    const double       rho = material.density;
+    const unsigned int n   = grains.size();
+    n_contacts             = 0;
+    max_overlap            = 0;
 
+    // Gather the state into contiguous arrays once (the pair loop below then
+    // touches no particle iterator, map or virtual function).
+    x_.resize(n);
+    v_.resize(n);
+    w_.resize(n);
+    r_.resize(n);
+    m_.resize(n);
+    f_.resize(n_local);
+    t_.resize(n_local);
+    for (unsigned int k = 0; k < n; ++k)
+      {
+        const auto props = grains[k]->get_properties();
+        x_[k]            = to3<dim>(grains[k]->get_location());
+        v_[k]            = slot(props, velocity);
+        w_[k]            = slot(props, omega);
+        r_[k]            = 0.5 * props[diameter];
+        m_[k]            = rho * M_PI * 8 * r_[k] * r_[k] * r_[k] / 6;
+      }
     for (unsigned int k = 0; k < n_local; ++k)
       {
-        const auto    props  = grains[k]->get_properties();
-        const double  d      = props[diameter];
-        const Vector3 weight = (rho * M_PI * d * d * d / 6) * gravity;
-        for (unsigned int c = 0; c < 3; ++c)
-          {
-            props[force + c]  = weight[c];
-            props[torque + c] = 0;
-          }
+        f_[k] = m_[k] * gravity;
+        t_[k] = Vector3();
       }
+
+    // Laws whose coefficients depend on R* and m* only are evaluated once per
+    // distinct pair of sizes (once in all for one grain size), not per contact.
+    double            cached_r = -1, cached_m = -1;
+    DEM::Coefficients cached;
+    const auto        coefficients = [&](const DEM::MaterialPair &mp,
+                                  const double             r_eff,
+                                  const double             m_eff,
+                                  const double             overlap) {
+      if constexpr (Law::constant_coefficients)
+        {
+          if (r_eff != cached_r || m_eff != cached_m)
+            {
+              cached   = Law::coefficients(mp, r_eff, m_eff, overlap);
+              cached_r = r_eff;
+              cached_m = m_eff;
+            }
+          return cached;
+        }
+      else
+        return Law::coefficients(mp, r_eff, m_eff, overlap);
+    };
 
     for (auto &p : pairs)
       {
-        const auto    pi = grains[p.i]->get_properties();
-        const auto    pj = grains[p.j]->get_properties();
-        const Vector3 d =
-          to3<dim>(grains[p.j]->get_location()) - to3<dim>(grains[p.i]->get_location());
-        const double r_i = 0.5 * pi[diameter], r_j = 0.5 * pj[diameter];
-        const double distance = d.norm();
-        const double overlap  = r_i + r_j - distance;
-        if (overlap <= 0)
+        const unsigned int i = p.i, j = p.j;
+        const Vector3      d     = x_[j] - x_[i];
+        const double       reach = r_[i] + r_[j];
+        const double       d2    = d.norm_square();
+        if (d2 >= reach * reach)
           {
-            p.history = Vector3();
+            // Not touching (most list entries): no square root, and the
+            // history only written when there is one to clear.
+            if (p.history[0] != 0 || p.history[1] != 0 || p.history[2] != 0)
+              p.history = Vector3();
             continue;
           }
-        const Vector3 n     = d / distance;
-        const double  arm_i = r_i - 0.5 * overlap, arm_j = r_j - 0.5 * overlap;
-        const Vector3 w_i = slot(pi, omega), w_j = slot(pj, omega);
-        const Vector3 u =
-          slot(pi, velocity) - slot(pj, velocity) + cross_product_3d(arm_i * w_i + arm_j * w_j, n);
-        const double            m_i = rho * M_PI * 8 * r_i * r_i * r_i / 6;
-        const double            m_j = rho * M_PI * 8 * r_j * r_j * r_j / 6;
-        const DEM::ContactForce f   = DEM::contact_force<Law>(pair,
-                                                            r_i * r_j / (r_i + r_j),
-                                                            m_i * m_j / (m_i + m_j),
-                                                            n,
-                                                            overlap,
-                                                            u,
-                                                            w_i - w_j,
-                                                            p.history,
-                                                            dt,
-                                                            arm_i,
-                                                            arm_j);
-        add_to(pi, force, f.force_on_i);
-        add_to(pi, torque, f.torque_on_i);
+        const double  distance = std::sqrt(d2);
+        const double  overlap  = reach - distance;
+        const Vector3 n        = d / distance;
+        const double  arm_i = r_[i] - 0.5 * overlap, arm_j = r_[j] - 0.5 * overlap;
+        const Vector3 u     = v_[i] - v_[j] + cross_product_3d(arm_i * w_[i] + arm_j * w_[j], n);
+        const double  r_eff = r_[i] * r_[j] / (r_[i] + r_[j]);
+        const double  m_eff = m_[i] * m_[j] / (m_[i] + m_[j]);
+        const DEM::ContactForce c = DEM::contact_force(coefficients(pair, r_eff, m_eff, overlap),
+                                                       pair,
+                                                       r_eff,
+                                                       n,
+                                                       overlap,
+                                                       u,
+                                                       w_[i] - w_[j],
+                                                       p.history,
+                                                       dt,
+                                                       arm_i,
+                                                       arm_j);
+        f_[i] += c.force_on_i;
+        t_[i] += c.torque_on_i;
         if (p.j_local)
           {
-            add_to(pj, force, -f.force_on_i);
-            add_to(pj, torque, f.torque_on_j);
+            f_[j] -= c.force_on_i;
+            t_[j] += c.torque_on_j;
           }
         ++n_contacts;
         max_overlap = std::max(max_overlap, overlap);
@@ -520,37 +555,43 @@ namespace vofdem
 
     for (auto &c : wall_contacts)
       {
-        const auto   props = grains[c.grain]->get_properties();
-        const Wall  &wall  = walls[c.wall];
-        const double r     = 0.5 * props[diameter];
-        const double gap   = (to3<dim>(grains[c.grain]->get_location()) - wall.point) * wall.normal;
-        const double overlap = r - gap;
+        const unsigned int i       = c.grain;
+        const Wall        &wall    = walls[c.wall];
+        const double       overlap = r_[i] - (x_[i] - wall.point) * wall.normal;
         if (overlap <= 0)
           {
             c.history = Vector3();
             continue;
           }
-        const Vector3           n   = -wall.normal; // from the grain to the wall
-        const double            arm = r - overlap;
-        const Vector3           w   = slot(props, omega);
-        const Vector3           u   = slot(props, velocity) + cross_product_3d(arm * w, n);
-        const double            m   = rho * M_PI * 8 * r * r * r / 6;
-        const DEM::ContactForce f =
-          DEM::contact_force<Law>(wall.friction ? wall_pair : symmetry_pair,
-                                  r,
-                                  m,
-                                  n,
-                                  overlap,
-                                  u,
-                                  w,
-                                  c.history,
-                                  dt,
-                                  arm,
-                                  0.);
-        add_to(props, force, f.force_on_i);
-        add_to(props, torque, f.torque_on_i);
+        const Vector3            n   = -wall.normal; // from the grain to the wall
+        const double             arm = r_[i] - overlap;
+        const Vector3            u   = v_[i] + cross_product_3d(arm * w_[i], n);
+        const DEM::MaterialPair &wp  = wall.friction ? wall_pair : symmetry_pair;
+        const DEM::ContactForce f = DEM::contact_force(Law::coefficients(wp, r_[i], m_[i], overlap),
+                                                       wp,
+                                                       r_[i],
+                                                       n,
+                                                       overlap,
+                                                       u,
+                                                       w_[i],
+                                                       c.history,
+                                                       dt,
+                                                       arm,
+                                                       0.);
+        f_[i] += f.force_on_i;
+        t_[i] += f.torque_on_i;
         ++n_contacts;
         max_overlap = std::max(max_overlap, overlap);
+      }
+
+    for (unsigned int k = 0; k < n_local; ++k)
+      {
+        const auto props = grains[k]->get_properties();
+        for (unsigned int c = 0; c < 3; ++c)
+          {
+            props[force + c]  = f_[k][c];
+            props[torque + c] = t_[k][c];
+          }
       }
   }
 

@@ -24,6 +24,7 @@
 #include <boost/serialization/utility.hpp>
 #include <boost/serialization/vector.hpp>
 
+#include <fstream>
 #include <random>
 #include <sstream>
 
@@ -82,11 +83,18 @@ namespace vofdem
     prm.enter_subsection("Insertion");
     prm.declare_entry("Method",
                       "none",
-                      Patterns::Selection("none|list|lattice"),
+                      Patterns::Selection("none|list|lattice|file"),
                       "`list`: at `Positions`. `lattice`: the centres of a "
                       "`Number per direction` lattice filling the box between "
                       "`Lower corner` and `Upper corner`, moved by a random "
-                      "`Jitter`.");
+                      "`Jitter`. `file`: the `Atoms` (id type diameter density x y z) "
+                      "and `Velocities` (id vx vy vz ...) of a LIGGGHTS data file, so "
+                      "that both codes start from the same grains.");
+    prm.declare_entry("File name",
+                      "",
+                      Patterns::Anything(),
+                      "The LIGGGHTS data file of `Method = file`, relative to the working "
+                      "directory.");
     prm.declare_entry("Positions",
                       "",
                       Patterns::Anything(),
@@ -193,6 +201,68 @@ namespace vofdem
           }
         check_input(!insertion_points.empty(),
                     "`Method = list` in `" + where + "` needs at least one point in `Positions`.");
+      }
+    else if (insertion_method == "file")
+      {
+        const std::string file_name = prm.get("File name");
+        std::ifstream     in(file_name);
+        check_input(static_cast<bool>(in),
+                    "`File name` in `" + where + "`: cannot open '" + file_name + "'.");
+        // Rank 0 reads; the per-grain data go to every rank (the owners fill
+        // them in after insertion).
+        if (Utilities::MPI::this_mpi_process(context.mpi_communicator) == 0)
+          {
+            std::string                                    line, section;
+            std::map<unsigned long, std::array<double, 7>> grains; // d x y z vx vy vz
+            while (std::getline(in, line))
+              {
+                const std::string text = trim(line);
+                if (text == "Atoms" || text == "Velocities")
+                  {
+                    section = text;
+                    continue;
+                  }
+                if (text.empty() || section.empty())
+                  continue;
+                std::istringstream fields(text);
+                unsigned long      id;
+                if (section == "Atoms")
+                  {
+                    int                   type;
+                    double                density_in_file;
+                    std::array<double, 7> g{};
+                    if (!(fields >> id >> type >> g[0] >> density_in_file >> g[1] >> g[2] >> g[3]))
+                      throw InputError("`File name` in `" + where + "`: '" + file_name +
+                                       "' has an Atoms line that is not `id type diameter "
+                                       "density x y z`: '" +
+                                       text + "'.");
+                    grains[id] = g;
+                  }
+                else
+                  {
+                    double vx, vy, vz;
+                    if ((fields >> id >> vx >> vy >> vz) && grains.count(id))
+                      {
+                        grains[id][4] = vx;
+                        grains[id][5] = vy;
+                        grains[id][6] = vz;
+                      }
+                  }
+              }
+            check_input(!grains.empty(),
+                        "`File name` in `" + where + "`: '" + file_name + "' has no Atoms.");
+            for (const auto &[id, g] : grains)
+              {
+                Point<dim> p;
+                for (unsigned int d = 0; d < dim; ++d)
+                  p[d] = g[1 + d];
+                insertion_points.push_back(p);
+                insertion_data.push_back(g[0]);
+                for (unsigned int d = 0; d < dim; ++d)
+                  insertion_data.push_back(g[4 + d]);
+              }
+          }
+        insertion_data = Utilities::MPI::broadcast(context.mpi_communicator, insertion_data, 0);
       }
     else if (insertion_method == "lattice")
       {
@@ -316,7 +386,7 @@ namespace vofdem
     velocity_function->set_time(0);
     const bool moving = motion == "prescribed velocity";
     insert_from_root(insertion_points,
-                     [&](Particles::ParticleAccessor<dim> &particle, const unsigned int) {
+                     [&](Particles::ParticleAccessor<dim> &particle, const unsigned int k) {
                        auto           props = particle.get_properties();
                        Vector<double> v(dim);
                        if (moving)
@@ -324,6 +394,13 @@ namespace vofdem
                        for (unsigned int d = 0; d < dim; ++d)
                          props[velocity_index + d] = v[d];
                        props[diameter_index] = diameter;
+                       if (!insertion_data.empty())
+                         {
+                           // diameter and velocity from the file
+                           props[diameter_index] = insertion_data[k * (1 + dim)];
+                           for (unsigned int d = 0; d < dim; ++d)
+                             props[velocity_index + d] = insertion_data[k * (1 + dim) + 1 + d];
+                         }
                      });
     const unsigned long long n_inserted = particle_handler.n_global_particles();
     check_input(n_inserted == n_wanted,
@@ -332,6 +409,7 @@ namespace vofdem
                   "outside the mesh; move them inside.");
     expected_count = n_inserted;
     insertion_points.clear();
+    insertion_data.clear();
   }
 
 

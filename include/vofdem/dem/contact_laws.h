@@ -72,6 +72,9 @@ namespace vofdem
      */
     struct HertzMindlin
     {
+      /** The coefficients change with the overlap. */
+      static constexpr bool constant_coefficients = false;
+
       static Coefficients
       coefficients(const MaterialPair &p,
                    const double        r_eff,
@@ -112,6 +115,9 @@ namespace vofdem
      */
     struct LinearSpringDashpot
     {
+      /** The coefficients depend on R* and m* only: contact loops may reuse them. */
+      static constexpr bool constant_coefficients = true;
+
       static Coefficients
       coefficients(const MaterialPair &p, const double r_eff, const double m_eff, const double)
       {
@@ -159,11 +165,10 @@ namespace vofdem
      * history:      the tangential spring, integrated over the contact (updated)
      * arm_i, arm_j: distances of the contact point from the centres
      */
-    template <typename Law>
     inline ContactForce
-    contact_force(const MaterialPair &p,
+    contact_force(const Coefficients &c,
+                  const MaterialPair &p,
                   const double        r_eff,
-                  const double        m_eff,
                   const Vector3      &normal,
                   const double        overlap,
                   const Vector3      &relative_velocity,
@@ -173,8 +178,6 @@ namespace vofdem
                   const double        arm_i,
                   const double        arm_j)
     {
-      const Coefficients c = Law::coefficients(p, r_eff, m_eff, overlap);
-
       // Normal: -(k_n delta + gamma_n d(delta)/dt) n on i; d(delta)/dt = u . n.
       const double u_n = relative_velocity * normal;
       double       f_n = c.k_n * overlap + c.gamma_n * u_n;
@@ -219,6 +222,34 @@ namespace vofdem
           result.torque_on_j -= t_r;
         }
       return result;
+    }
+
+    /** The same with the coefficients of `Law` at this contact. */
+    template <typename Law>
+    inline ContactForce
+    contact_force(const MaterialPair &p,
+                  const double        r_eff,
+                  const double        m_eff,
+                  const Vector3      &normal,
+                  const double        overlap,
+                  const Vector3      &relative_velocity,
+                  const Vector3      &omega_rel,
+                  Vector3            &history,
+                  const double        dt,
+                  const double        arm_i,
+                  const double        arm_j)
+    {
+      return contact_force(Law::coefficients(p, r_eff, m_eff, overlap),
+                           p,
+                           r_eff,
+                           normal,
+                           overlap,
+                           relative_velocity,
+                           omega_rel,
+                           history,
+                           dt,
+                           arm_i,
+                           arm_j);
     }
   } // namespace DEM
 } // namespace vofdem

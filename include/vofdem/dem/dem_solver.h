@@ -144,6 +144,9 @@ namespace vofdem
     std::vector<Wall>                                     walls;
     std::vector<WallContact>                              wall_contacts;
     bool                                                  needs_rebuild = true;
+    /** Contiguous copies of the grain state for the contact loop (reused, no allocation). */
+    std::vector<DEM::Vector3> x_, v_, w_, f_, t_;
+    std::vector<double>       r_, m_;
     /** Histories from a checkpoint, for the first rebuild after it. */
     std::string restored_state;
 

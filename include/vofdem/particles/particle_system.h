@@ -193,8 +193,10 @@ namespace vofdem
     dealii::Particles::ParticleHandler<dim> particle_handler;
 
     // parameters
-    std::string                                            insertion_method;
-    std::vector<dealii::Point<dim>>                        insertion_points;
+    std::string                     insertion_method;
+    std::vector<dealii::Point<dim>> insertion_points;
+    /** Per inserted point (file insertion): diameter, then dim velocity components. */
+    std::vector<double>                                    insertion_data;
     double                                                 diameter = 1e-3;
     double                                                 density  = 2500;
     std::string                                            motion;

@@ -1,0 +1,85 @@
+#!/usr/bin/env python3
+"""DEM throughput of vofdem against LIGGGHTS on the same scene and the same initial grains.
+
+Settling (30 000 steps) and resting (10 000 steps) phases of prm/dem-settle.prm (20 000
+grains) and prm/dem-settle-5k.prm (5 000), on 1 and 2 ranks (one thread per rank). LIGGGHTS
+(Debian package `liggghts`) runs ../shared/benchmarks/dem-settle/in.settle when installed.
+Prints particle-steps per second and the ratio vofdem / LIGGGHTS.
+
+Usage (from anywhere): benchmarks/dem-settle/run.py [--sizes 5000,20000] [--ranks 1,2]
+"""
+import argparse
+import csv
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+
+here = os.path.dirname(os.path.abspath(__file__))
+root = os.path.abspath(os.path.join(here, "..", ".."))
+shared = os.path.abspath(os.path.join(root, "..", "shared", "benchmarks", "dem-settle"))
+env = dict(os.environ, DEAL_II_NUM_THREADS="1", OMP_NUM_THREADS="1",
+           OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+SETTLE, REST = 30000, 10000
+
+
+def mpi(ranks):
+    return ["mpirun", "-np", str(ranks)] if ranks > 1 else []
+
+
+def run_vofdem(n, ranks):
+    name = "dem-settle" if n == 20000 else "dem-settle-5k"
+    with tempfile.TemporaryDirectory() as work:
+        scene = os.path.join(work, "scene.prm")
+        with open(scene, "w") as f:
+            f.write("include %s/prm/%s.prm\n" % (root, name))
+            f.write("subsection Particles\n  subsection Insertion\n")
+            f.write("    set File name = %s/grains-%d.data\n  end\nend\n" % (here, n))
+            f.write("subsection Output\n  set Directory = out\nend\n")
+            f.write("subsection Checkpoint\n  set At end = false\nend\n")
+        subprocess.run(mpi(ranks) + [os.path.join(root, "build", "vofdem"), scene], cwd=work,
+                       env=env, check=True, stdout=subprocess.DEVNULL)
+        rows = {int(r["step"]): r for r in csv.DictReader(open(os.path.join(work, "out", "statistics.csv")))}
+    w = lambda s: float(rows[s]["wall_time"])
+    return (n * SETTLE / (w(SETTLE) - w(0)), n * REST / (w(SETTLE + REST) - w(SETTLE)),
+            float(rows[SETTLE + REST]["particle_kinetic_energy"]))
+
+
+def run_liggghts(n, ranks):
+    if shutil.which("liggghts") is None:
+        return None
+    with tempfile.TemporaryDirectory() as work:
+        subprocess.run(mpi(ranks) + ["liggghts", "-in", os.path.join(shared, "in.settle"),
+                                     "-var", "data", os.path.join(here, "grains-%d.data" % n),
+                                     "-var", "tag", "bench", "-screen", "none"],
+                       cwd=work, env=env, check=True, stdout=subprocess.DEVNULL)
+        log = open(os.path.join(work, "log.liggghts")).read()
+    loops = [float(t) for t in re.findall(r"Loop time of ([\d.e+-]+) on", log)]
+    return n * SETTLE / loops[0], n * REST / loops[1]
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("--sizes", default="5000,20000")
+    p.add_argument("--ranks", default="1,2")
+    args = p.parse_args()
+    print("| grains | ranks | vofdem settling | LIGGGHTS settling | ratio | vofdem resting | "
+          "LIGGGHTS resting | ratio | vofdem final KE (J) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for n in [int(x) for x in args.sizes.split(",")]:
+        for ranks in [int(x) for x in args.ranks.split(",")]:
+            v = run_vofdem(n, ranks)
+            l = run_liggghts(n, ranks)
+            fmt = lambda x: "%.3g" % x
+            if l:
+                print("| %d | %d | %s | %s | %.2f | %s | %s | %.2f | %.3g |" %
+                      (n, ranks, fmt(v[0]), fmt(l[0]), v[0] / l[0], fmt(v[1]), fmt(l[1]),
+                       v[1] / l[1], v[2]), flush=True)
+            else:
+                print("| %d | %d | %s | — | — | %s | — | — | %.3g |" %
+                      (n, ranks, fmt(v[0]), fmt(v[1]), v[2]), flush=True)
+
+
+if __name__ == "__main__":
+    main()
