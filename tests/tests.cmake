@@ -62,3 +62,7 @@ vofdem_scene_test(scenes/dem_settle PRM scenes/dem_settle.prm RANKS 2 OUTPUT sce
   IGNORE "wall_time,cells,dofs" EVERY 250)
 vofdem_restart_test(scenes/dem_restart_np1 PRM scenes/dem_restart.prm RANKS 1 SPLIT_STEP 2000)
 vofdem_restart_test(scenes/dem_restart_np2 PRM scenes/dem_restart.prm RANKS 2 SPLIT_STEP 2000)
+vofdem_scene_test(scenes/dem_settle_5k_shipped PRM scenes/dem-settle-5k.prm RANKS 2
+  OUTPUT scenes/dem-settle-5k.output IGNORE "wall_time,cells,dofs" EVERY 20)
+vofdem_scene_test(scenes/dem_settle_shipped PRM scenes/dem-settle.prm
+  OUTPUT scenes/dem-settle.output IGNORE "wall_time,cells,dofs" EVERY 50)

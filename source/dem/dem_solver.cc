@@ -298,6 +298,44 @@ namespace vofdem
   void
   DEMSolver<dim>::set_initial_conditions()
   {
+    // The inserted grains (a file may hold several sizes): the smallest sets
+    // the contact time, the largest the reach of the neighbour search.
+    double d_min = std::numeric_limits<double>::max(), d_max = 0;
+    for (const auto &particle : particles.handler())
+      {
+        d_min = std::min(d_min, particle.get_properties()[diameter]);
+        d_max = std::max(d_max, particle.get_properties()[diameter]);
+      }
+    d_min = Utilities::MPI::min(d_min, context.mpi_communicator);
+    d_max = Utilities::MPI::max(d_max, context.mpi_communicator);
+    if (d_max > 0)
+      {
+        const double m = material.density * M_PI * d_min * d_min * d_min / 6;
+        const double tc =
+          law == "hertz" ?
+            DEM::HertzMindlin::contact_time(pair, d_min / 4, m / 2, pair.char_velocity) :
+            DEM::LinearSpringDashpot::contact_time(pair, d_min / 4, m / 2, 0.);
+        std::ostringstream message;
+        message << "`Time step` in `" << where << "` is above the limit " << contact_fraction * tc
+                << " s (`Contact time fraction` times the contact time " << tc
+                << " s of the smallest inserted grains, d = " << d_min << " m): reduce it.";
+        check_input(time_step <= contact_fraction * tc, message.str());
+
+        double h = std::numeric_limits<double>::max();
+        for (const auto &cell : context.triangulation.active_cell_iterators())
+          if (cell->is_locally_owned())
+            h = std::min(h, cell->minimum_vertex_distance());
+        h = Utilities::MPI::min(h, context.mpi_communicator);
+        std::ostringstream cells;
+        cells << "The smallest cell (" << h << " m) is narrower than the largest grain plus the "
+              << "`Skin` of `" << where << "` (" << d_max + skin << " m): on several MPI ranks "
+              << "the ghost layer of one cell would miss contacts. Use a coarser mesh or a "
+              << "smaller `Maximum level`.";
+        check_input(Utilities::MPI::n_mpi_processes(context.mpi_communicator) == 1 ||
+                      h >= d_max + skin,
+                    cells.str());
+      }
+
     needs_rebuild = true;
     rebuild();
     compute_forces();
@@ -549,7 +587,9 @@ namespace vofdem
             f_[j] -= c.force_on_i;
             t_[j] += c.torque_on_j;
           }
-        ++n_contacts;
+        // A pair across ranks is computed on both: count it on one.
+        if (p.j_local || p.id_i < p.id_j)
+          ++n_contacts;
         max_overlap = std::max(max_overlap, overlap);
       }
 

@@ -217,9 +217,11 @@ namespace vofdem
             while (std::getline(in, line))
               {
                 const std::string text = trim(line);
-                if (text == "Atoms" || text == "Velocities")
+                // Section headers may carry a comment ("Atoms # granular").
+                const std::string word = text.substr(0, text.find_first_of(" \t#"));
+                if (word == "Atoms" || word == "Velocities")
                   {
-                    section = text;
+                    section = word;
                     continue;
                   }
                 if (text.empty() || section.empty())
