@@ -100,6 +100,40 @@ namespace vofdem
       return Vector3({a[0], a[1], a[2]});
     }
 
+    /** Add the non-zero histories of the current lists to `h`, keyed by grain ids. */
+    template <typename PairList, typename WallList>
+    void
+    collect_histories(const PairList &pairs, const WallList &wall_contacts, Histories &h)
+    {
+      for (const auto &p : pairs)
+        if (p.history.norm_square() > 0)
+          h.grains[pair_key(p.id_i, p.id_j)] = as_array(p.id_i < p.id_j ? p.history : -p.history);
+      for (const auto &w : wall_contacts)
+        if (w.history.norm_square() > 0)
+          h.walls[std::uint64_t(w.id) * 64 + w.wall] = as_array(w.history);
+    }
+
+    /** InputError unless dt <= fraction x the contact time of two grains of diameter d. */
+    void
+    check_time_step(const std::string       &law,
+                    const DEM::MaterialPair &pair,
+                    const double             density,
+                    const double             d,
+                    const double             dt,
+                    const double             fraction,
+                    const std::string       &which)
+    {
+      const double       m  = density * M_PI * d * d * d / 6;
+      const double       tc = law == "hertz" ?
+                                DEM::HertzMindlin::contact_time(pair, d / 4, m / 2, pair.char_velocity) :
+                                DEM::LinearSpringDashpot::contact_time(pair, d / 4, m / 2, 0.);
+      std::ostringstream message;
+      message << "`Time step` in `" << where << "` is above the limit " << fraction * tc
+              << " s (`Contact time fraction` times the contact time " << tc << " s of two "
+              << which << ", d = " << d << " m): reduce it.";
+      check_input(dt <= fraction * tc, message.str());
+    }
+
   } // namespace
 
 
@@ -210,20 +244,17 @@ namespace vofdem
     symmetry_pair.friction         = 0;
     symmetry_pair.rolling_friction = 0;
 
-    // dt against the contact time of two grains of the insertion diameter.
+    // dt against the contact time of two grains of the insertion diameter
+    // (set_initial_conditions() checks the inserted grains again).
     prm.enter_subsection("Particles");
-    const double d = prm.get_double("Diameter");
+    check_time_step(law,
+                    pair,
+                    material.density,
+                    prm.get_double("Diameter"),
+                    time_step,
+                    contact_fraction,
+                    "grains of `Diameter`");
     prm.leave_subsection();
-    const double       m  = material.density * M_PI * d * d * d / 6;
-    const double       tc = law == "hertz" ?
-                              DEM::HertzMindlin::contact_time(pair, d / 4, m / 2, char_speed) :
-                              DEM::LinearSpringDashpot::contact_time(pair, d / 4, m / 2, char_speed);
-    std::ostringstream limit;
-    limit << contact_fraction * tc;
-    check_input(time_step <= contact_fraction * tc,
-                "`Time step` in `" + where + "` is above the limit " + limit.str() +
-                  " s (`Contact time fraction` times the contact time " + std::to_string(tc) +
-                  " s of two grains of `Diameter`): reduce it.");
 
     find_walls();
   }
@@ -310,16 +341,13 @@ namespace vofdem
     d_max = Utilities::MPI::max(d_max, context.mpi_communicator);
     if (d_max > 0)
       {
-        const double m = material.density * M_PI * d_min * d_min * d_min / 6;
-        const double tc =
-          law == "hertz" ?
-            DEM::HertzMindlin::contact_time(pair, d_min / 4, m / 2, pair.char_velocity) :
-            DEM::LinearSpringDashpot::contact_time(pair, d_min / 4, m / 2, 0.);
-        std::ostringstream message;
-        message << "`Time step` in `" << where << "` is above the limit " << contact_fraction * tc
-                << " s (`Contact time fraction` times the contact time " << tc
-                << " s of the smallest inserted grains, d = " << d_min << " m): reduce it.";
-        check_input(time_step <= contact_fraction * tc, message.str());
+        check_time_step(law,
+                        pair,
+                        material.density,
+                        d_min,
+                        time_step,
+                        contact_fraction,
+                        "of the smallest inserted grains");
 
         double h = std::numeric_limits<double>::max();
         for (const auto &cell : context.triangulation.active_cell_iterators())
@@ -361,12 +389,7 @@ namespace vofdem
         archive >> old;
         restored_state.clear();
       }
-    for (const auto &p : pairs)
-      if (p.history.norm_square() > 0)
-        old.grains[pair_key(p.id_i, p.id_j)] = as_array(p.id_i < p.id_j ? p.history : -p.history);
-    for (const auto &w : wall_contacts)
-      if (w.history.norm_square() > 0)
-        old.walls[std::uint64_t(w.id) * 64 + w.wall] = as_array(w.history);
+    collect_histories(pairs, wall_contacts, old);
 
     particles.sort_and_account("DEM motion");
     handler.exchange_ghost_particles(true);
@@ -641,24 +664,30 @@ namespace vofdem
   void
   DEMSolver<dim>::advance()
   {
-    const double dt       = context.time.dt;
-    const double rho      = material.density;
-    double       max_move = 0;
+    const double dt  = context.time.dt;
+    const double rho = material.density;
+    // Half a step of velocity Verlet for the velocities of one grain.
+    const auto kick = [&](const ArrayView<double> &props) {
+      const double d = props[diameter];
+      const double m = rho * M_PI * d * d * d / 6;
+      const double I = 0.1 * m * d * d;
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          props[velocity + c] += 0.5 * dt / m * props[force + c];
+          props[omega + c] += 0.5 * dt / I * props[torque + c];
+        }
+    };
+
+    double max_move = 0;
     {
       TimerOutput::Scope scope(context.timer, "dem: integration");
       for (unsigned int k = 0; k < n_local; ++k)
         {
-          const auto   props = grains[k]->get_properties();
-          const double d     = props[diameter];
-          const double m     = rho * M_PI * d * d * d / 6;
-          const double I     = 0.1 * m * d * d;
-          Vector3      x     = to3<dim>(grains[k]->get_location());
+          const auto props = grains[k]->get_properties();
+          kick(props);
+          Vector3 x = to3<dim>(grains[k]->get_location());
           for (unsigned int c = 0; c < 3; ++c)
-            {
-              props[velocity + c] += 0.5 * dt / m * props[force + c];
-              props[omega + c] += 0.5 * dt / I * props[torque + c];
-              x[c] += dt * props[velocity + c];
-            }
+            x[c] += dt * props[velocity + c];
           grains[k]->set_location(from3<dim>(x));
           max_move = std::max(max_move, (x - position_at_rebuild[k]).norm_square());
         }
@@ -676,17 +705,7 @@ namespace vofdem
 
     TimerOutput::Scope scope(context.timer, "dem: integration");
     for (unsigned int k = 0; k < n_local; ++k)
-      {
-        const auto   props = grains[k]->get_properties();
-        const double d     = props[diameter];
-        const double m     = rho * M_PI * d * d * d / 6;
-        const double I     = 0.1 * m * d * d;
-        for (unsigned int c = 0; c < 3; ++c)
-          {
-            props[velocity + c] += 0.5 * dt / m * props[force + c];
-            props[omega + c] += 0.5 * dt / I * props[torque + c];
-          }
-      }
+      kick(grains[k]->get_properties());
   }
 
 
@@ -731,12 +750,7 @@ namespace vofdem
   DEMSolver<dim>::save_state() const
   {
     Histories h;
-    for (const auto &p : pairs)
-      if (p.history.norm_square() > 0)
-        h.grains[pair_key(p.id_i, p.id_j)] = as_array(p.id_i < p.id_j ? p.history : -p.history);
-    for (const auto &w : wall_contacts)
-      if (w.history.norm_square() > 0)
-        h.walls[std::uint64_t(w.id) * 64 + w.wall] = as_array(w.history);
+    collect_histories(pairs, wall_contacts, h);
     // Each rank saves its own part; rank 0 writes the metadata, so gather them.
     const auto all = Utilities::MPI::gather(context.mpi_communicator, h, 0);
     Histories  merged;
