@@ -398,6 +398,51 @@ namespace vofdem
     for (auto it = handler.begin(); it != handler.end(); ++it)
       grains.push_back(it);
     n_local = grains.size();
+
+    // Grains that moved to another rank take their contact histories along:
+    // send the histories of every grain that left to the neighbouring ranks.
+    if (Utilities::MPI::n_mpi_processes(context.mpi_communicator) > 1)
+      {
+        std::vector<types::particle_index> now(n_local);
+        for (unsigned int k = 0; k < n_local; ++k)
+          now[k] = grains[k]->get_id();
+        std::sort(now.begin(), now.end());
+        const auto left = [&](const types::particle_index id) {
+          return std::binary_search(local_ids.begin(), local_ids.end(), id) &&
+                 !std::binary_search(now.begin(), now.end(), id);
+        };
+        Histories leaving;
+        for (const auto &[key, h] : old.grains)
+          if (left(key & 0xffffffffu) || left(key >> 32))
+            leaving.grains.emplace(key, h);
+        for (const auto &[key, h] : old.walls)
+          if (left(key / 64))
+            leaving.walls.emplace(key, h);
+        // After a step only neighbours can receive grains; after a repartition
+        // any rank can.
+        std::map<unsigned int, Histories> outgoing;
+        const unsigned int me = Utilities::MPI::this_mpi_process(context.mpi_communicator);
+        if (hand_over_to_all)
+          {
+            for (unsigned int rank = 0;
+                 rank < Utilities::MPI::n_mpi_processes(context.mpi_communicator);
+                 ++rank)
+              if (rank != me)
+                outgoing[rank] = leaving;
+          }
+        else
+          for (const auto rank : context.triangulation.ghost_owners())
+            outgoing[rank] = leaving;
+        hand_over_to_all = false;
+        for (const auto &[rank, received] :
+             Utilities::MPI::some_to_some(context.mpi_communicator, outgoing))
+          {
+            // A pair seen by both ranks keeps this rank's own copy.
+            old.grains.insert(received.grains.begin(), received.grains.end());
+            old.walls.insert(received.walls.begin(), received.walls.end());
+          }
+        local_ids = std::move(now);
+      }
     for (auto it = handler.begin_ghost(); it != handler.end_ghost(); ++it)
       grains.push_back(it);
 
@@ -714,7 +759,9 @@ namespace vofdem
   void
   DEMSolver<dim>::finish_mesh_change()
   {
-    // The particle iterators changed: rebuild the lists (histories are kept by id).
+    // The particle iterators changed: rebuild the lists (histories are kept by
+    // id and handed over to whichever rank the grains went to).
+    hand_over_to_all = true;
     rebuild();
   }
 

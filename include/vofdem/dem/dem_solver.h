@@ -144,6 +144,9 @@ namespace vofdem
     std::vector<Wall>                                     walls;
     std::vector<WallContact>                              wall_contacts;
     bool                                                  needs_rebuild = true;
+    /** Ids of the locally owned grains at the last rebuild, sorted (MPI history hand-over). */
+    std::vector<dealii::types::particle_index> local_ids;
+    bool                                       hand_over_to_all = false;
     /** Contiguous copies of the grain state for the contact loop (reused, no allocation). */
     std::vector<DEM::Vector3> x_, v_, w_, f_, t_;
     std::vector<double>       r_, m_;
