@@ -66,3 +66,5 @@ vofdem_scene_test(scenes/dem_settle_5k_shipped PRM scenes/dem-settle-5k.prm RANK
   OUTPUT scenes/dem-settle-5k.output IGNORE "wall_time,cells,dofs" EVERY 20)
 vofdem_scene_test(scenes/dem_settle_shipped PRM scenes/dem-settle.prm
   OUTPUT scenes/dem-settle.output IGNORE "wall_time,cells,dofs" EVERY 50)
+vofdem_scene_test(scenes/dem_rolling PRM scenes/dem_rolling.prm OUTPUT scenes/dem_rolling.output
+  EVERY 2000)

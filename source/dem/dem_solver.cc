@@ -58,12 +58,6 @@ namespace vofdem
       return Vector3({props[first], props[first + 1], props[first + 2]});
     }
 
-    void
-    add_to(const ArrayView<double> &props, const unsigned int first, const Vector3 &v)
-    {
-      for (unsigned int d = 0; d < 3; ++d)
-        props[first + d] += v[d];
-    }
 
     /** Key of a pair of grain ids, the smaller first. */
     std::uint64_t
