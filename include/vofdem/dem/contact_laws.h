@@ -165,7 +165,7 @@ namespace vofdem
      * history:      the tangential spring, integrated over the contact (updated)
      * arm_i, arm_j: distances of the contact point from the centres
      */
-    inline ContactForce
+    DEAL_II_ALWAYS_INLINE inline ContactForce
     contact_force(const Coefficients &c,
                   const MaterialPair &p,
                   const double        r_eff,
