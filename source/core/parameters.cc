@@ -184,6 +184,17 @@ namespace vofdem
 
 
 
+  bool
+  subsection_enabled(ParameterHandler &prm, const std::string &subsection)
+  {
+    prm.enter_subsection(subsection);
+    const bool result = prm.get_bool("Enabled");
+    prm.leave_subsection();
+    return result;
+  }
+
+
+
   double
   get_positive(ParameterHandler &prm, const std::string &entry, const std::string &where)
   {

@@ -181,10 +181,7 @@ namespace vofdem
   bool
   DEMSolver<dim>::enabled(ParameterHandler &prm)
   {
-    prm.enter_subsection("DEM");
-    const bool result = prm.get_bool("Enabled");
-    prm.leave_subsection();
-    return result;
+    return subsection_enabled(prm, "DEM");
   }
 
 

@@ -137,10 +137,7 @@ namespace vofdem
   bool
   ParticleSystem<dim>::enabled(ParameterHandler &prm)
   {
-    prm.enter_subsection("Particles");
-    const bool result = prm.get_bool("Enabled");
-    prm.leave_subsection();
-    return result;
+    return subsection_enabled(prm, "Particles");
   }
 
 

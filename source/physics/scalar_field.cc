@@ -13,6 +13,7 @@
 
 #include <vofdem/core/exact_sum.h>
 #include <vofdem/core/function.h>
+#include <vofdem/core/parameters.h>
 #include <vofdem/core/statistics.h>
 #include <vofdem/physics/scalar_field.h>
 
@@ -39,10 +40,7 @@ namespace vofdem
   bool
   ScalarField<dim>::enabled(ParameterHandler &prm)
   {
-    prm.enter_subsection("Scalar field");
-    const bool result = prm.get_bool("Enabled");
-    prm.leave_subsection();
-    return result;
+    return subsection_enabled(prm, "Scalar field");
   }
 
 

@@ -70,6 +70,10 @@ namespace vofdem
   dealii::Point<dim>
   get_point(ParameterHandler &prm, const std::string &entry, const std::string &where);
 
+  /** The `Enabled` entry of the top-level subsection `subsection` (a physics switch). */
+  bool
+  subsection_enabled(ParameterHandler &prm, const std::string &subsection);
+
   /** prm.get_double(entry), which must be > 0; `where` names the subsection path. */
   double
   get_positive(ParameterHandler &prm, const std::string &entry, const std::string &where);
