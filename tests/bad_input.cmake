@@ -50,3 +50,9 @@ vofdem_error_test(bad_input/coupling_gravity_mismatch PRM bad_input/coupling_gra
 vofdem_error_test(bad_input/dem_material_out_of_range PRM bad_input/dem_material_out_of_range.prm MESSAGE "A grain has material 2" "lists 2 material(s)")
 vofdem_error_test(bad_input/dem_restitution_table_asymmetric PRM bad_input/dem_restitution_table_asymmetric.prm MESSAGE "The table `Restitution`" "must be symmetric")
 vofdem_error_test(bad_input/coupling_refinement_limit PRM bad_input/coupling_refinement_limit.prm MESSAGE "`Maximum level` 2 of `subsection Adaptivity` lets cells shrink to" "Lower `Maximum level`")
+# VOF.
+vofdem_error_test(bad_input/vof_initial_outside PRM bad_input/vof_initial_outside.prm MESSAGE "`subsection Initial phase fraction`" "outside [0, 1]")
+vofdem_error_test(bad_input/vof_compression_negative PRM bad_input/vof_compression_negative.prm MESSAGE "`Compression coefficient`" "must be >= 0")
+vofdem_error_test(bad_input/vof_density_zero PRM bad_input/vof_density_zero.prm MESSAGE "`Air density`" "must be > 0")
+vofdem_error_test(bad_input/vof_without_fluid PRM bad_input/vof_without_fluid.prm MESSAGE "`Velocity = fluid`" "has no fluid")
+vofdem_error_test(bad_input/interface_without_vof PRM bad_input/interface_without_vof.prm MESSAGE "`Indicators = interface`" "no phase fraction")

@@ -172,3 +172,19 @@ vofdem_reference_test(dem/two_materials_pair PRM scenes/dem_two_materials_pair.p
   CHECKS "particle_kinetic_energy=3.7699e-06:2e-3")
 vofdem_reference_test(dem/region_random PRM scenes/dem_region_random.prm
   CHECKS "particles=300:0,max_overlap<=0,contacts<=0")
+
+# --- free surface (VOF) ------------------------------------------------------------------
+# Transport alone in the single vortex: water volume to 1e-10, bounds to 1e-12, fluxes
+# in discrete continuity (relative cell residual of the CG correction), the shape error at T
+# (0.0108639 measured; regression at 2 %). The same on 2 ranks, and on an adaptive mesh.
+vofdem_reference_test(vof/vortex PRM scenes/vof_vortex.prm
+  CHECKS "|water_volume_error|<=1e-10,alpha_min>=-1e-12,alpha_max<=1.000000000001,vof_continuity_error<=1e-10,phase_fraction_error_l1=0.0108639:0.02")
+vofdem_reference_test(vof/vortex_np2 PRM scenes/vof_vortex.prm RANKS 2
+  CHECKS "|water_volume_error|<=1e-10,alpha_min>=-1e-12,alpha_max<=1.000000000001,phase_fraction_error_l1=0.0108639:0.02")
+vofdem_reference_test(vof/vortex_amr_np2 PRM scenes/vof_vortex_amr.prm RANKS 2
+  CHECKS "|water_volume_error|<=1e-10,alpha_min>=-1e-12,alpha_max<=1.000000000001,phase_fraction_error_l1=0.0062:0.25")
+# A prescribed (alpha_f, u) pair in continuity, through an inflow and an outflow.
+vofdem_reference_test(vof/moving_void_fraction PRM scenes/vof_moving_void_fraction.prm
+  CHECKS "|water_volume_error|<=1e-10,alpha_min>=-1e-12,alpha_max<=1.000000000001")
+vofdem_reference_test(vof/moving_void_fraction_full PRM scenes/vof_moving_void_fraction_full.prm
+  CHECKS "alpha_min>=0.999999999999,alpha_max<=1.000000000001")

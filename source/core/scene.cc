@@ -12,6 +12,7 @@
 #include <vofdem/fluid/fluid_solver.h>
 #include <vofdem/particles/particle_system.h>
 #include <vofdem/physics/scalar_field.h>
+#include <vofdem/vof/phase_fraction.h>
 
 #include <algorithm>
 #include <cctype>
@@ -44,6 +45,7 @@ namespace vofdem
       DEMSolver<dim>::declare_parameters(prm);
       VoidFraction<dim>::declare_parameters(prm);
       FluidSolver<dim>::declare_parameters(prm);
+      PhaseFraction<dim>::declare_parameters(prm);
 
       prm.enter_subsection("Boundary conditions");
       for (const auto &name : boundary_names)
@@ -51,6 +53,7 @@ namespace vofdem
           prm.enter_subsection(name);
           ParticleSystem<dim>::declare_boundary_parameters(prm);
           FluidSolver<dim>::declare_boundary_parameters(prm);
+          PhaseFraction<dim>::declare_boundary_parameters(prm);
           prm.leave_subsection();
         }
       prm.leave_subsection();

@@ -10,6 +10,7 @@
 #include <vofdem/fluid/fluid_solver.h>
 #include <vofdem/particles/particle_system.h>
 #include <vofdem/physics/scalar_field.h>
+#include <vofdem/vof/phase_fraction.h>
 
 #include <boost/archive/text_iarchive.hpp>
 #include <boost/archive/text_oarchive.hpp>
@@ -171,7 +172,8 @@ namespace vofdem
                                   control.random_seed,
                                   output.directory,
                                   particles.get(),
-                                  fluid};
+                                  fluid,
+                                  phase_fraction};
   }
 
 
@@ -272,6 +274,14 @@ namespace vofdem
         physics.push_back(coupling.get());
         owned_physics.push_back(std::move(coupling));
       }
+    if (PhaseFraction<dim>::enabled(prm))
+      {
+        auto vof = std::make_unique<PhaseFraction<dim>>(context());
+        vof->parse_parameters(prm);
+        phase_fraction = vof.get();
+        physics.push_back(vof.get());
+        owned_physics.push_back(std::move(vof));
+      }
     if (FluidSolver<dim>::enabled(prm))
       {
         auto solver = FluidSolver<dim>::create(context(), prm);
@@ -280,6 +290,8 @@ namespace vofdem
         owned_physics.push_back(std::move(solver));
         if (void_fraction)
           void_fraction->attach_fluid(*fluid);
+        if (phase_fraction)
+          phase_fraction->attach_fluid(*fluid);
       }
     if (ScalarField<dim>::enabled(prm))
       {

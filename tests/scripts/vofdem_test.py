@@ -10,7 +10,8 @@ Modes:
   error    run a scene that must fail: check the exit code and that stderr
            contains each expected text
   reference  run a scene and check columns of its last row against reference values:
-           --checks "column=value:relative_tolerance,..." (last row) or "column<=bound" (every row)
+           --checks "column=value:relative_tolerance,..." (last row), or "column<=bound",
+           "column>=bound", "|column|<=bound" (every row)
   convergence  run a scene at several `Initial global refinement` levels, print the
            errors and observed orders, and check the orders of the two finest levels:
            `column=order` within --order-tolerance, `column>=order` at least that
@@ -182,13 +183,21 @@ def main():
         last = rows[-1]
         ok = True
         for item in args.checks.split(","):
-            if "<=" in item:
-                # a bound on every row: column<=value
-                name, bound = item.split("<=")
-                worst = max(float(r[name]) for r in rows)
-                good = worst <= float(bound)
-                print("%-22s largest over %d rows %.3e (allowed %.1e) %s" % (
-                    name, len(rows), worst, float(bound), "ok" if good else "FAILED"))
+            if "<=" in item or ">=" in item:
+                # a bound on every row: column<=value, column>=value, |column|<=value
+                upper = "<=" in item
+                name, bound = item.split("<=" if upper else ">=")
+                magnitude = name.startswith("|") and name.endswith("|")
+                name = name.strip("|")
+                values = [float(r[name]) for r in rows]
+                if magnitude:
+                    values = [abs(v) for v in values]
+                worst = max(values) if upper else min(values)
+                good = worst <= float(bound) if upper else worst >= float(bound)
+                print("%-22s %s over %d rows %.12g (allowed %s %.12g) %s" % (
+                    ("|%s|" % name) if magnitude else name, "largest" if upper else "smallest",
+                    len(rows), worst, "<=" if upper else ">=", float(bound),
+                    "ok" if good else "FAILED"))
                 ok = ok and good
                 continue
             name, rest = item.split("=")

@@ -34,6 +34,8 @@ namespace vofdem
   class ParticleSystem;
   template <int dim>
   class FluidSolver;
+  template <int dim>
+  class PhaseFraction;
 
   /** What a physics may use of the simulation that owns it. */
   template <int dim>
@@ -51,6 +53,8 @@ namespace vofdem
     ParticleSystem<dim> *particles = nullptr;
     /** The fluid, or nullptr if the scene has none. */
     FluidSolver<dim> *fluid = nullptr;
+    /** The water phase fraction (VOF), or nullptr if the scene has none. */
+    PhaseFraction<dim> *phase_fraction = nullptr;
   };
 
   /**

@@ -96,7 +96,8 @@ namespace vofdem
     TimeState                                         time;
 
     std::unique_ptr<ParticleSystem<dim>>       particles;
-    FluidSolver<dim>                          *fluid = nullptr;
+    FluidSolver<dim>                          *fluid          = nullptr;
+    PhaseFraction<dim>                        *phase_fraction = nullptr;
     std::vector<std::unique_ptr<Physics<dim>>> owned_physics;
     /** Every physics in lifecycle order, the particles first. */
     std::vector<Physics<dim> *> physics;
