@@ -55,6 +55,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
+#include <iostream>
 #include <sstream>
 
 namespace vofdem
@@ -1620,13 +1621,35 @@ namespace vofdem
             if (linear_method == "direct")
               {
                 TimerOutput::Scope scope(context.timer, "fluid factorization");
-                direct = std::make_unique<TrilinosWrappers::SolverDirect>(
-                  direct_control,
-                  TrilinosWrappers::SolverDirect::AdditionalData(false,
-                                                                 direct_solver == "mumps" ?
-                                                                   "Amesos_Mumps" :
-                                                                   "Amesos_Klu"));
-                direct->initialize(system_matrix);
+                const auto         factorize = [&](const std::string &package) {
+                  direct = std::make_unique<TrilinosWrappers::SolverDirect>(
+                    direct_control,
+                    TrilinosWrappers::SolverDirect::AdditionalData(false, package));
+                  direct->initialize(system_matrix);
+                };
+                if (direct_solver == "mumps")
+                  {
+                    // MUMPS sizes its workspace from an estimate that numerical pivoting
+                    // can exceed (INFOG(1) = -9, e.g. with density ratio 1000): then KLU,
+                    // for the rest of the run.
+                    try
+                      {
+                        factorize("Amesos_Mumps");
+                      }
+                    catch (const std::exception &)
+                      {
+                        direct_solver = "klu";
+                        if (Utilities::MPI::this_mpi_process(comm) == 0)
+                          std::cerr << "vofdem: MUMPS could not factorize the fluid's Jacobian "
+                                       "at step "
+                                    << context.time.step
+                                    << " (workspace); continuing with `Direct solver = klu`."
+                                    << std::endl;
+                        factorize("Amesos_Klu");
+                      }
+                  }
+                else
+                  factorize("Amesos_Klu");
               }
           }
         last_linear_iterations += solve_linear(update, residual);

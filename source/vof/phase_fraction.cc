@@ -469,6 +469,7 @@ namespace vofdem
                     &d.phi})
       v->assign(n, 0.);
     d.gradient.assign(n, Tensor<1, dim>());
+    d.exact_mean.clear(); // the cache of the exact solution belongs to the old mesh
 
     // Cells: volumes and centroids with the scene's mapping.
     const QGauss<dim>                    quadrature(3);
@@ -1111,7 +1112,7 @@ namespace vofdem
     if (d.exact)
       {
         // Cell averages of the exact phase fraction (kept per mesh if it does not depend on t).
-        if (d.exact_steady == false || d.exact_mean.size() != d.cell_volume.size())
+        if (!d.exact_steady || d.exact_mean.empty())
           {
             const QIterated<dim> quadrature(QGauss<1>(2), 5);
             FEValues<dim>        fe_values(context.mapping,
