@@ -1065,13 +1065,15 @@ namespace vofdem
       }
     courant            = Utilities::MPI::max(courant, comm);
     d.continuity_error = Utilities::MPI::max(continuity, comm);
+    if (!(std::isfinite(courant) && courant / d.max_courant < 1e5))
+      throw RunError("The phase fraction's Courant number is " + std::to_string(courant) +
+                     " at step " + std::to_string(context.time.step) +
+                     " (t = " + std::to_string(t_new) +
+                     " s): the velocity is not finite or a cell empties its fluid volume. "
+                     "Reduce `Time step` in `subsection Simulation control`; the last good "
+                     "checkpoint is kept.");
     const unsigned int n_sub =
       std::max(1u, static_cast<unsigned int>(std::ceil(courant / d.max_courant - 1e-12)));
-    check_input(std::isfinite(courant) && n_sub < 100000,
-                "The phase fraction's Courant number is " + std::to_string(courant) +
-                  " at t = " + std::to_string(t_new) +
-                  " s: the velocity is not finite or a cell empties its fluid volume. "
-                  "Reduce `Time step` in `subsection Simulation control`.");
     d.subcycles = n_sub;
     std::vector<ExactSum> outflow(1);
     for (unsigned int s = 0; s < n_sub; ++s)
