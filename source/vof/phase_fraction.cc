@@ -126,7 +126,8 @@ namespace vofdem
       bool               K_owned = false, L_owned = false;
       double             area = 0, coefficient = 0; // |S|, |S| / distance (correction)
       Tensor<1, dim>     normal;                    // mean unit normal, K to L
-      types::boundary_id boundary = numbers::invalid_boundary_id;
+      types::boundary_id boundary       = numbers::invalid_boundary_id;
+      const FunctionParser<dim> *inflow = nullptr; // `Phase fraction` of the boundary
     };
     std::vector<Face>   faces;
     std::vector<double> flux, corrected, alpha_in, antidiffusive;
@@ -332,10 +333,7 @@ namespace vofdem
     prm.enter_subsection("VOF");
     d.use_fluid         = prm.get("Velocity") == "fluid";
     const auto positive = [&](const std::string &entry) {
-      const double value = prm.get_double(entry);
-      check_input(value > 0,
-                  "`" + entry + "` in `" + where + "` is " + prm.get(entry) + ": it must be > 0.");
-      return value;
+      return get_positive(prm, entry, where);
     };
     d.rho_water   = positive("Water density");
     d.rho_air     = positive("Air density");
@@ -528,6 +526,7 @@ namespace vofdem
                   continue;
                 face.boundary = cell->face(f)->boundary_id();
                 face.kind     = d.boundary_kind.at(face.boundary);
+                face.inflow   = d.boundary_alpha.at(face.boundary).get();
                 if (face.kind == FaceKind::open)
                   ++n_open;
               }
@@ -787,16 +786,40 @@ namespace vofdem
               const double dF = af * (u[q] * values->normal_vector(q)) * values->JxW(q);
               flux += dF;
               if (face.L == none)
-                water += std::clamp(d.boundary_alpha.at(face.boundary)->value(p), 0., 1.) * dF;
+                water += std::clamp(face.inflow->value(p), 0., 1.) * dF;
             }
           d.flux[r] = flux;
           if (face.L == none)
-            d.alpha_in[r] =
-              std::abs(flux) > 0 ?
-                std::clamp(water / flux, 0., 1.) :
-                std::clamp(d.boundary_alpha.at(face.boundary)->value(values->quadrature_point(0)),
-                           0.,
-                           1.);
+            d.alpha_in[r] = std::abs(flux) > 0 ?
+                              std::clamp(water / flux, 0., 1.) :
+                              std::clamp(face.inflow->value(values->quadrature_point(0)), 0., 1.);
+        }
+    }
+  } // namespace
+
+
+
+  namespace
+  {
+    /** int_K f for every locally owned cell K, by `quadrature` with the scene's mapping. */
+    template <int dim, typename Data>
+    void
+    cell_integrals(const Data            &d,
+                   const Mapping<dim>    &mapping,
+                   const Function<dim>   &f,
+                   const Quadrature<dim> &quadrature,
+                   std::vector<double>   &integral)
+    {
+      FEValues<dim> fe_values(mapping,
+                              d.fe,
+                              quadrature,
+                              update_JxW_values | update_quadrature_points);
+      integral.assign(d.cell_volume.size(), 0.);
+      for (const unsigned int k : d.owned_cells)
+        {
+          fe_values.reinit(d.cells[k]);
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            integral[k] += f.value(fe_values.quadrature_point(q)) * fe_values.JxW(q);
         }
     }
   } // namespace
@@ -983,17 +1006,7 @@ namespace vofdem
     else
       {
         d.void_fraction->set_time(t_new);
-        const QGauss<dim> quadrature(4);
-        FEValues<dim>     fe_values(context.mapping,
-                                d.fe,
-                                quadrature,
-                                update_JxW_values | update_quadrature_points);
-        for (const unsigned int k : d.owned_cells)
-          {
-            fe_values.reinit(d.cells[k]);
-            for (unsigned int q = 0; q < quadrature.size(); ++q)
-              target[k] += d.void_fraction->value(fe_values.quadrature_point(q)) * fe_values.JxW(q);
-          }
+        cell_integrals<dim>(d, context.mapping, *d.void_fraction, QGauss<dim>(4), target);
       }
 
     // Continuity correction: F~ = F + c (phi_K - phi_L) with sum_faces F~ = -(target - W)/dt.
@@ -1116,20 +1129,12 @@ namespace vofdem
         // Cell averages of the exact phase fraction (kept per mesh if it does not depend on t).
         if (!d.exact_steady || d.exact_mean.empty())
           {
-            const QIterated<dim> quadrature(QGauss<1>(2), 5);
-            FEValues<dim>        fe_values(context.mapping,
-                                    d.fe,
-                                    quadrature,
-                                    update_JxW_values | update_quadrature_points);
             d.exact->set_time(context.time.time);
-            d.exact_mean.assign(d.cell_volume.size(), 0.);
-            for (const unsigned int k : d.owned_cells)
-              {
-                fe_values.reinit(d.cells[k]);
-                for (unsigned int q = 0; q < quadrature.size(); ++q)
-                  d.exact_mean[k] +=
-                    d.exact->value(fe_values.quadrature_point(q)) * fe_values.JxW(q);
-              }
+            cell_integrals<dim>(d,
+                                context.mapping,
+                                *d.exact,
+                                QIterated<dim>(QGauss<1>(2), 5),
+                                d.exact_mean);
           }
         std::vector<ExactSum> error(1);
         for (const unsigned int k : d.owned_cells)
