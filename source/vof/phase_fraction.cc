@@ -11,10 +11,14 @@
 #include <deal.II/dofs/dof_tools.h>
 
 #include <deal.II/fe/fe_dgq.h>
+#include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/fe_values_extractors.h>
 #include <deal.II/fe/mapping.h>
 
+#include <deal.II/grid/grid_tools.h>
+
+#include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/la_parallel_vector.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
@@ -79,6 +83,9 @@ namespace vofdem
     Data(const SimulationContext<dim> &context)
         : fe(0)
         , dof_handler(context.triangulation)
+        , mapping(&context.mapping)
+        , fe_smooth(1)
+        , smooth_dofs(context.triangulation)
     {}
 
     FE_DGQ<dim>     fe;
@@ -142,6 +149,25 @@ namespace vofdem
     unsigned int                      subcycles             = 0;
     double                            initial_water = -1, boundary_outflow = 0;
 
+    // surface tension (CSF): a continuous Q1 copy of alpha_1 (lumped L2 projection of the
+    // cell values, `Curvature smoothing` times), its unit normal projected the same way,
+    // and per cell the force sigma kappa grad(alpha~) at the centre
+    double                      sigma     = 0;
+    unsigned int                smoothing = 1;
+    const Mapping<dim>         *mapping   = nullptr;
+    FE_Q<dim>                   fe_smooth;
+    DoFHandler<dim>             smooth_dofs;
+    AffineConstraints<double>   smooth_constraints;
+    IndexSet                    smooth_owned, smooth_relevant;
+    Vector                      lumped_mass, smooth, work;
+    std::vector<Vector>         normal;
+    std::vector<Tensor<1, dim>> capillary_force; // per active cell
+    std::vector<double>         curvature;       // per active cell
+    double                      h_min = 0;
+    /** For the fluid's quadrature points: grad alpha~ there (QGauss(m), m^dim points). */
+    mutable std::unique_ptr<FEValues<dim>> force_values;
+    mutable std::vector<Tensor<1, dim>>    force_gradient;
+
     // mesh changes and checkpoints
     std::unique_ptr<parallel::distributed::SolutionTransfer<dim, Vector>> transfer;
     Vector                                                                transfer_q, transfer_w;
@@ -199,9 +225,9 @@ namespace vofdem
       {}
 
       void
-      fill(const unsigned int active_cell_index,
-           const std::vector<Point<dim>> &,
-           FluidCoefficients<dim> &coefficients) const override
+      fill(const unsigned int             active_cell_index,
+           const std::vector<Point<dim>> &points,
+           FluidCoefficients<dim>        &coefficients) const override
       {
         const double a   = std::clamp(data.alpha[active_cell_index], 0., 1.);
         const double rho = data.density(a), mu = data.viscosity(a);
@@ -211,6 +237,54 @@ namespace vofdem
             coefficients.viscosity[q]          = mu;
             coefficients.viscosity_gradient[q] = Tensor<1, dim>();
           }
+        if (data.sigma > 0)
+          add_capillary_force(active_cell_index, points, coefficients);
+      }
+
+    private:
+      /**
+       * sigma kappa_K grad(alpha~)(x_q): with grad alpha~ of the continuous alpha~ at the
+       * points (the fluid's Gauss points, recognised by their number and position), the
+       * force is a gradient of a field in the pressure space where kappa is uniform, so
+       * the pressure can balance it (balanced force). At other points: the centre value.
+       */
+      void
+      add_capillary_force(const unsigned int             k,
+                          const std::vector<Point<dim>> &points,
+                          FluidCoefficients<dim>        &coefficients) const
+      {
+        const unsigned int n = points.size();
+        const unsigned int m = std::lround(std::pow(double(n), 1. / dim));
+        if (!data.force_values || data.force_values->n_quadrature_points != n)
+          {
+            data.force_values.reset();
+            if (Utilities::fixed_power<dim>(m) == n)
+              data.force_values =
+                std::make_unique<FEValues<dim>>(*data.mapping,
+                                                data.fe_smooth,
+                                                QGauss<dim>(m),
+                                                update_gradients | update_quadrature_points);
+            data.force_gradient.resize(n);
+          }
+        bool at_gauss_points = false;
+        if (data.force_values)
+          {
+            const auto                                          &c = data.cells[k];
+            const typename DoFHandler<dim>::active_cell_iterator cell(
+              &data.smooth_dofs.get_triangulation(),
+              c->level(),
+              c->index(),
+              &data.smooth_dofs);
+            data.force_values->reinit(cell);
+            at_gauss_points =
+              (data.force_values->quadrature_point(0) - points[0]).norm() <= 1e-10 * data.h_min;
+            if (at_gauss_points)
+              data.force_values->get_function_gradients(data.smooth, data.force_gradient);
+          }
+        for (unsigned int q = 0; q < n; ++q)
+          coefficients.force[q] += at_gauss_points ?
+                                     data.sigma * data.curvature[k] * data.force_gradient[q] :
+                                     data.capillary_force[k];
       }
 
     private:
@@ -262,6 +336,17 @@ namespace vofdem
                       Patterns::Double(),
                       "Courant number dt sum(outflux) / fluid volume of a cell, in (0, 1): "
                       "a fluid step above it is split into equal VOF sub-steps.");
+    prm.declare_entry("Surface tension coefficient",
+                      "0",
+                      Patterns::Double(),
+                      "sigma (N/m) >= 0 of the continuum surface force sigma kappa grad(alpha) "
+                      "(Brackbill et al. 1992); 0: none. Adds the capillary time-step limit "
+                      "dt <= sqrt((rho_w + rho_a) h^3 / (4 pi sigma)).");
+    prm.declare_entry("Curvature smoothing",
+                      "1",
+                      Patterns::Integer(1, 10),
+                      "Passes of cell average -> lumped Q1 projection that smooth alpha_1 "
+                      "before its normal and curvature are taken.");
     prm.declare_entry("Continuity tolerance",
                       "1e-12",
                       Patterns::Double(),
@@ -349,7 +434,12 @@ namespace vofdem
                 "`Maximum Courant number` in `" + where +
                   "` must lie in (0, 1) for the "
                   "phase fraction to stay bounded; 0.5 is usual.");
-    d.tolerance             = positive("Continuity tolerance");
+    d.tolerance = positive("Continuity tolerance");
+    d.sigma     = prm.get_double("Surface tension coefficient");
+    check_input(d.sigma >= 0,
+                "`Surface tension coefficient` in `" + where + "` is " +
+                  prm.get("Surface tension coefficient") + ": it must be >= 0 (N/m).");
+    d.smoothing             = prm.get_integer("Curvature smoothing");
     const std::string front = trim(prm.get("Front boundary"));
     if (!front.empty())
       d.front_boundary = context.boundaries.id(front, "Front boundary` in `" + where);
@@ -567,6 +657,48 @@ namespace vofdem
       v->assign(n_faces, 0.);
     d.singular     = Utilities::MPI::sum(n_open, context.mpi_communicator) == 0;
     d.matrix_ready = false;
+
+    double h = std::numeric_limits<double>::max();
+    for (const unsigned int k : d.owned_cells)
+      h = std::min(h, std::pow(d.cell_volume[k], 1. / dim));
+    d.h_min = Utilities::MPI::min(h, context.mpi_communicator);
+    d.capillary_force.assign(n, Tensor<1, dim>());
+    d.curvature.assign(n, 0.);
+    if (d.sigma > 0)
+      {
+        d.smooth_dofs.distribute_dofs(d.fe_smooth);
+        d.smooth_owned = d.smooth_dofs.locally_owned_dofs();
+        DoFTools::extract_locally_relevant_dofs(d.smooth_dofs, d.smooth_relevant);
+        d.smooth_constraints.clear();
+        d.smooth_constraints.reinit(d.smooth_relevant);
+        DoFTools::make_hanging_node_constraints(d.smooth_dofs, d.smooth_constraints);
+        d.smooth_constraints.close();
+        for (auto *v : {&d.lumped_mass, &d.smooth, &d.work})
+          v->reinit(d.smooth_owned, d.smooth_relevant, context.mpi_communicator);
+        d.normal.resize(dim);
+        for (auto &v : d.normal)
+          v.reinit(d.smooth_owned, d.smooth_relevant, context.mpi_communicator);
+        // the lumped mass: int phi_i
+        const QGauss<dim>                    quadrature(2);
+        FEValues<dim>                        values(context.mapping,
+                             d.fe_smooth,
+                             quadrature,
+                             update_values | update_JxW_values);
+        std::vector<types::global_dof_index> indices(d.fe_smooth.n_dofs_per_cell());
+        dealii::Vector<double>               local(d.fe_smooth.n_dofs_per_cell());
+        for (const auto &cell : d.smooth_dofs.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              values.reinit(cell);
+              local = 0;
+              for (unsigned int q = 0; q < quadrature.size(); ++q)
+                for (unsigned int i = 0; i < local.size(); ++i)
+                  local[i] += values.shape_value(i, q) * values.JxW(q);
+              cell->get_dof_indices(indices);
+              d.smooth_constraints.distribute_local_to_global(local, indices, d.lumped_mass);
+            }
+        d.lumped_mass.compress(VectorOperation::add);
+      }
   }
 
 
@@ -643,6 +775,137 @@ namespace vofdem
 
 
 
+  namespace
+  {
+    /**
+     * Lumped L2 projection onto Q1 of a field that `fill(cell, fe_values, values)` gives at
+     * the quadrature points of each owned cell; hanging nodes constrained; with ghosts.
+     */
+    template <int dim, typename Data, typename Fill>
+    void
+    project_lumped(Data                  &d,
+                   const Mapping<dim>    &mapping,
+                   const Fill            &fill,
+                   typename Data::Vector &result,
+                   const UpdateFlags      flags)
+    {
+      const QGauss<dim>                    quadrature(2);
+      FEValues<dim>                        fe_values(mapping,
+                              d.fe_smooth,
+                              quadrature,
+                              flags | update_values | update_JxW_values);
+      std::vector<types::global_dof_index> indices(d.fe_smooth.n_dofs_per_cell());
+      dealii::Vector<double>               local(d.fe_smooth.n_dofs_per_cell());
+      std::vector<double>                  at_q(quadrature.size());
+      result.zero_out_ghost_values();
+      result = 0;
+      for (const auto &cell : d.smooth_dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fe_values.reinit(cell);
+            fill(cell, fe_values, at_q);
+            local = 0;
+            for (unsigned int q = 0; q < quadrature.size(); ++q)
+              for (unsigned int i = 0; i < local.size(); ++i)
+                local[i] += at_q[q] * fe_values.shape_value(i, q) * fe_values.JxW(q);
+            cell->get_dof_indices(indices);
+            d.smooth_constraints.distribute_local_to_global(local, indices, result);
+          }
+      result.compress(VectorOperation::add);
+      for (unsigned int i = 0; i < result.locally_owned_size(); ++i)
+        if (d.lumped_mass.local_element(i) > 0)
+          result.local_element(i) /= d.lumped_mass.local_element(i);
+      d.smooth_constraints.distribute(result);
+      result.update_ghost_values();
+    }
+
+    /**
+     * The continuum surface force sigma kappa grad(alpha~) of each owned cell at its
+     * centre: alpha~ the lumped Q1 projection of the cell values (repeated `Curvature
+     * smoothing` times through cell averages), n = grad alpha~ / |grad alpha~| projected
+     * the same way per component, kappa = -div n.
+     */
+    template <int dim, typename Data>
+    void
+    compute_capillary_force(Data &d, const Mapping<dim> &mapping)
+    {
+      if (d.sigma <= 0)
+        return;
+      using Cell                     = typename DoFHandler<dim>::active_cell_iterator;
+      std::vector<double> cell_value = d.alpha;
+      for (unsigned int pass = 0; pass < d.smoothing; ++pass)
+        {
+          if (pass > 0)
+            {
+              // cell averages of the previous alpha~ (owned cells; ghosts exchanged)
+              const QGauss<dim>   quadrature(2);
+              FEValues<dim>       fe_values(mapping,
+                                      d.fe_smooth,
+                                      quadrature,
+                                      update_values | update_JxW_values);
+              std::vector<double> at_q(quadrature.size());
+              for (const unsigned int k : d.owned_cells)
+                {
+                  const Cell cell(&d.smooth_dofs.get_triangulation(),
+                                  d.cells[k]->level(),
+                                  d.cells[k]->index(),
+                                  &d.smooth_dofs);
+                  fe_values.reinit(cell);
+                  fe_values.get_function_values(d.smooth, at_q);
+                  double sum = 0;
+                  for (unsigned int q = 0; q < quadrature.size(); ++q)
+                    sum += at_q[q] * fe_values.JxW(q);
+                  cell_value[k] = sum / d.cell_volume[k];
+                }
+            }
+          project_lumped<dim>(
+            d,
+            mapping,
+            [&](const Cell &cell, const FEValues<dim> &, std::vector<double> &at_q) {
+              std::fill(at_q.begin(), at_q.end(), cell_value[cell->active_cell_index()]);
+            },
+            d.smooth,
+            update_default);
+        }
+      const double                eps = 1e-8 / d.h_min;
+      std::vector<Tensor<1, dim>> gradient(QGauss<dim>(2).size());
+      for (unsigned int c = 0; c < dim; ++c)
+        project_lumped<dim>(
+          d,
+          mapping,
+          [&](const Cell &, const FEValues<dim> &fe_values, std::vector<double> &at_q) {
+            fe_values.get_function_gradients(d.smooth, gradient);
+            for (unsigned int q = 0; q < at_q.size(); ++q)
+              {
+                const double norm = gradient[q].norm();
+                at_q[q]           = norm > eps ? gradient[q][c] / norm : 0.;
+              }
+          },
+          d.normal[c],
+          update_gradients);
+      const QMidpoint<dim>        centre;
+      FEValues<dim>               fe_values(mapping, d.fe_smooth, centre, update_gradients);
+      std::vector<Tensor<1, dim>> at_centre(1);
+      for (const auto &cell : d.smooth_dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fe_values.reinit(cell);
+            double divergence = 0;
+            for (unsigned int c = 0; c < dim; ++c)
+              {
+                fe_values.get_function_gradients(d.normal[c], at_centre);
+                divergence += at_centre[0][c];
+              }
+            fe_values.get_function_gradients(d.smooth, at_centre);
+            const unsigned int k = cell->active_cell_index();
+            d.curvature[k]       = -divergence;
+            d.capillary_force[k] = d.sigma * d.curvature[k] * at_centre[0];
+          }
+    }
+  } // namespace
+
+
+
   template <int dim>
   void
   PhaseFraction<dim>::set_initial_conditions()
@@ -699,6 +962,7 @@ namespace vofdem
                          "`min(1, max(0, ...))`.");
       }
     d.exchange(d.alpha);
+    compute_capillary_force<dim>(d, context.mapping);
     d.initial_water    = -1;
     d.boundary_outflow = 0;
     d.subcycles        = 0;
@@ -830,8 +1094,12 @@ namespace vofdem
   double
   PhaseFraction<dim>::maximum_time_step() const
   {
-    // The transport sub-cycles to its own Courant limit: the fluid's step is not limited.
-    return std::numeric_limits<double>::max();
+    // The transport sub-cycles to its own Courant limit; surface tension limits the step
+    // to the capillary wave time of the smallest cell (Brackbill, Kothe & Zemach 1992).
+    const auto &d = *data;
+    if (d.sigma <= 0)
+      return std::numeric_limits<double>::max();
+    return std::sqrt((d.rho_water + d.rho_air) * std::pow(d.h_min, 3) / (4 * M_PI * d.sigma));
   }
 
 
@@ -1093,6 +1361,7 @@ namespace vofdem
       outflow[0] += substep<dim>(d, dt / n_sub);
     ExactSum::reduce(outflow, comm);
     d.boundary_outflow += outflow[0].value();
+    compute_capillary_force<dim>(d, context.mapping);
   }
 
 
@@ -1219,6 +1488,7 @@ namespace vofdem
         d.alpha[k]        = wk > 0 ? std::clamp(qk / wk, 0., 1.) : 0.;
       }
     d.exchange(d.alpha);
+    compute_capillary_force<dim>(d, context.mapping);
   }
 
 
@@ -1262,6 +1532,7 @@ namespace vofdem
         d.fluid_volume[k] = d.volume_vector.local_element(d.local_index[k]);
       }
     d.exchange(d.alpha);
+    compute_capillary_force<dim>(d, context.mapping);
   }
 
 
