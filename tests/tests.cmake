@@ -203,3 +203,8 @@ vofdem_restart_test(vof/vortex_amr_restart_np2 PRM scenes/vof_vortex_amr.prm RAN
 # Surface tension: a static drop (CSF, balanced at the fluid's Gauss points).
 vofdem_reference_test(vof/static_drop PRM scenes/vof_static_drop.prm
   CHECKS "max_velocity<=0.025,pressure_difference=4:0.07,dt<=0.0022039")
+# The rising bubble (Hysing 1), short and coarse: air volume kept, bubble statistics as a
+# regression at 2 % (measured at t = 0.6: y_c 0.568503, rise velocity 0.201282, circularity
+# 1.03233 -- above 1 at 16 x 32 cells, where int |grad alpha~| underestimates the perimeter).
+vofdem_reference_test(vof/rising_bubble PRM scenes/vof_rising_bubble.prm
+  CHECKS "|water_volume_error|<=1e-10,bubble_center_y=0.568503:0.02,rise_velocity=0.201282:0.02,circularity=1.03233:0.02")

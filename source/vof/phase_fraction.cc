@@ -154,6 +154,7 @@ namespace vofdem
     // and per cell the force sigma kappa grad(alpha~) at the centre
     double                      sigma     = 0;
     unsigned int                smoothing = 1;
+    bool                        bubble    = false;
     const Mapping<dim>         *mapping   = nullptr;
     FE_Q<dim>                   fe_smooth;
     DoFHandler<dim>             smooth_dofs;
@@ -347,6 +348,13 @@ namespace vofdem
                       Patterns::Integer(1, 10),
                       "Passes of cell average -> lumped Q1 projection that smooth alpha_1 "
                       "before its normal and curvature are taken.");
+    prm.declare_entry("Bubble statistics",
+                      "false",
+                      Patterns::Bool(),
+                      "Columns of the air region (alpha_1 < 1): bubble_area, its centre "
+                      "bubble_center_y (the last coordinate), rise_velocity (the mean of u "
+                      "there), circularity (perimeter of the circle of equal area over the "
+                      "perimeter, the latter int |grad alpha~| of the Q1 projection).");
     prm.declare_entry("Continuity tolerance",
                       "1e-12",
                       Patterns::Double(),
@@ -440,6 +448,7 @@ namespace vofdem
                 "`Surface tension coefficient` in `" + where + "` is " +
                   prm.get("Surface tension coefficient") + ": it must be >= 0 (N/m).");
     d.smoothing             = prm.get_integer("Curvature smoothing");
+    d.bubble                = prm.get_bool("Bubble statistics");
     const std::string front = trim(prm.get("Front boundary"));
     if (!front.empty())
       d.front_boundary = context.boundaries.id(front, "Front boundary` in `" + where);
@@ -664,7 +673,7 @@ namespace vofdem
     d.h_min = Utilities::MPI::min(h, context.mpi_communicator);
     d.capillary_force.assign(n, Tensor<1, dim>());
     d.curvature.assign(n, 0.);
-    if (d.sigma > 0)
+    if (d.sigma > 0 || d.bubble)
       {
         d.smooth_dofs.distribute_dofs(d.fe_smooth);
         d.smooth_owned = d.smooth_dofs.locally_owned_dofs();
@@ -1411,6 +1420,8 @@ namespace vofdem
         ExactSum::reduce(error, context.mpi_communicator);
         statistics.add("phase_fraction_error_l1", error[0].value());
       }
+    if (d.bubble)
+      add_bubble_statistics(statistics);
     if (d.front_boundary != numbers::invalid_boundary_id)
       {
         // The farthest alpha_1 = 0.5 crossing in +x between cells along the boundary.
@@ -1436,6 +1447,73 @@ namespace vofdem
         statistics.add("front_position",
                        front == -std::numeric_limits<double>::max() ? 0. : front - d.front_origin);
       }
+  }
+
+
+
+  template <int dim>
+  void
+  PhaseFraction<dim>::add_bubble_statistics(Statistics &statistics)
+  {
+    auto &d    = *data;
+    using Cell = typename DoFHandler<dim>::active_cell_iterator;
+    // alpha~ as the surface tension has it, or one projection of the cell values
+    if (d.sigma <= 0)
+      project_lumped<dim>(
+        d,
+        context.mapping,
+        [&](const Cell &cell, const FEValues<dim> &, std::vector<double> &at_q) {
+          std::fill(at_q.begin(), at_q.end(), d.alpha[cell->active_cell_index()]);
+        },
+        d.smooth,
+        update_default);
+    const QGauss<dim>              quadrature(2);
+    FEValues<dim>                  fe_values(context.mapping,
+                            d.fe_smooth,
+                            quadrature,
+                            update_gradients | update_JxW_values | update_quadrature_points);
+    std::unique_ptr<FEValues<dim>> fluid_values;
+    if (d.fluid)
+      fluid_values = std::make_unique<FEValues<dim>>(context.mapping,
+                                                     d.fluid->get_dof_handler().get_fe(),
+                                                     quadrature,
+                                                     update_values);
+    std::vector<Tensor<1, dim>>      gradient(quadrature.size()), u(quadrature.size());
+    std::vector<ExactSum>            sums(4); // area, int y, int u_y, perimeter
+    const FEValuesExtractors::Vector velocities(0);
+    for (const unsigned int k : d.owned_cells)
+      {
+        const auto &c = d.cells[k];
+        const Cell  cell(&context.triangulation, c->level(), c->index(), &d.smooth_dofs);
+        fe_values.reinit(cell);
+        fe_values.get_function_gradients(d.smooth, gradient);
+        const double air = 1 - d.alpha[k];
+        if (fluid_values)
+          {
+            const Cell fluid_cell(&context.triangulation,
+                                  c->level(),
+                                  c->index(),
+                                  &d.fluid->get_dof_handler());
+            fluid_values->reinit(fluid_cell);
+            (*fluid_values)[velocities].get_function_values(d.fluid->get_solution(), u);
+          }
+        for (unsigned int q = 0; q < quadrature.size(); ++q)
+          {
+            const double JxW = fe_values.JxW(q);
+            sums[0] += air * JxW;
+            sums[1] += air * fe_values.quadrature_point(q)[dim - 1] * JxW;
+            sums[2] += air * u[q][dim - 1] * JxW;
+            sums[3] += gradient[q].norm() * JxW;
+          }
+      }
+    ExactSum::reduce(sums, context.mpi_communicator);
+    const double area = sums[0].value(), perimeter = sums[3].value();
+    const double equal =
+      dim == 2 ? 2 * std::sqrt(M_PI * area) : std::pow(M_PI, 1. / 3) * std::pow(6 * area, 2. / 3);
+    statistics.add("bubble_area", area);
+    statistics.add("bubble_center_y", area > 0 ? sums[1].value() / area : 0.);
+    statistics.add("rise_velocity", area > 0 ? sums[2].value() / area : 0.);
+    statistics.add("circularity", perimeter > 0 ? equal / perimeter : 0.);
   }
 
 

@@ -110,6 +110,10 @@ namespace vofdem
     interface_band(const unsigned int band, dealii::Vector<float> &indicator) const;
 
   private:
+    /** bubble_area, bubble_center_y, rise_velocity, circularity. */
+    void
+    add_bubble_statistics(Statistics &statistics);
+
     struct Data;
     SimulationContext<dim> context;
     std::unique_ptr<Data>  data;
