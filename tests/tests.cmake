@@ -205,6 +205,7 @@ vofdem_reference_test(vof/static_drop PRM scenes/vof_static_drop.prm
   CHECKS "max_velocity<=0.025,pressure_difference=4:0.07,dt<=0.0022039")
 # The rising bubble (Hysing 1), short and coarse: air volume kept, bubble statistics as a
 # regression at 2 % (measured at t = 0.6: y_c 0.568503, rise velocity 0.201282, circularity
-# 1.03233 -- above 1 at 16 x 32 cells, where int |grad alpha~| underestimates the perimeter).
+# 1.01697 -- above 1 at 16 x 32 cells: the 0.5 contour of the projected field is short by
+# about 1.5 % at this resolution, 1.0156 for the initial circle).
 vofdem_reference_test(vof/rising_bubble PRM scenes/vof_rising_bubble.prm
-  CHECKS "|water_volume_error|<=1e-10,bubble_center_y=0.568503:0.02,rise_velocity=0.201282:0.02,circularity=1.03233:0.02")
+  CHECKS "|water_volume_error|<=1e-10,bubble_center_y=0.568503:0.02,rise_velocity=0.201282:0.02,circularity=1.01697:0.02")

@@ -354,7 +354,8 @@ namespace vofdem
                       "Columns of the air region (alpha_1 < 1): bubble_area, its centre "
                       "bubble_center_y (the last coordinate), rise_velocity (the mean of u "
                       "there), circularity (perimeter of the circle of equal area over the "
-                      "perimeter, the latter int |grad alpha~| of the Q1 projection).");
+                      "perimeter: in 2D the length of the 0.5 contour of the Q1 projection "
+                      "alpha~, in 3D int |grad alpha~|).");
     prm.declare_entry("Continuity tolerance",
                       "1e-12",
                       Patterns::Double(),
@@ -1451,22 +1452,62 @@ namespace vofdem
 
 
 
+  namespace
+  {
+    /**
+     * 2D: the length of the alpha~ = 0.5 contour in a cell, by marching squares on the
+     * vertex values of the Q1 field (straight edges, linear interpolation on each edge; a
+     * saddle pairs the crossings in the order around the cell). 3D: 0 (not used).
+     */
+    template <int dim, typename VectorType>
+    double
+    contour_length(const typename DoFHandler<dim>::active_cell_iterator &cell,
+                   const VectorType                                     &field)
+    {
+      if constexpr (dim != 2)
+        return 0;
+      else
+        {
+          dealii::Vector<double> a(4);
+          cell->get_dof_values(field, a);
+          // vertices 0 1 3 2 go around the cell
+          constexpr unsigned int around[5] = {0, 1, 3, 2, 0};
+          Point<dim>             crossing[4];
+          unsigned int           n = 0;
+          for (unsigned int e = 0; e < 4; ++e)
+            {
+              const unsigned int i = around[e], j = around[e + 1];
+              if ((a[i] - 0.5) * (a[j] - 0.5) < 0)
+                crossing[n++] = cell->vertex(i) +
+                                (0.5 - a[i]) / (a[j] - a[i]) * (cell->vertex(j) - cell->vertex(i));
+            }
+          if (n == 2)
+            return crossing[0].distance(crossing[1]);
+          if (n == 4)
+            return crossing[0].distance(crossing[1]) + crossing[2].distance(crossing[3]);
+          return 0;
+        }
+    }
+  } // namespace
+
+
+
   template <int dim>
   void
   PhaseFraction<dim>::add_bubble_statistics(Statistics &statistics)
   {
     auto &d    = *data;
     using Cell = typename DoFHandler<dim>::active_cell_iterator;
-    // alpha~ as the surface tension has it, or one projection of the cell values
-    if (d.sigma <= 0)
-      project_lumped<dim>(
-        d,
-        context.mapping,
-        [&](const Cell &cell, const FEValues<dim> &, std::vector<double> &at_q) {
-          std::fill(at_q.begin(), at_q.end(), d.alpha[cell->active_cell_index()]);
-        },
-        d.smooth,
-        update_default);
+    // alpha~: one lumped projection of the cell values (not the smoothed field of the
+    // surface tension, whose 0.5 contour the smoothing moves)
+    project_lumped<dim>(
+      d,
+      context.mapping,
+      [&](const Cell &cell, const FEValues<dim> &, std::vector<double> &at_q) {
+        std::fill(at_q.begin(), at_q.end(), d.alpha[cell->active_cell_index()]);
+      },
+      d.work,
+      update_default);
     const QGauss<dim>              quadrature(2);
     FEValues<dim>                  fe_values(context.mapping,
                             d.fe_smooth,
@@ -1486,7 +1527,7 @@ namespace vofdem
         const auto &c = d.cells[k];
         const Cell  cell(&context.triangulation, c->level(), c->index(), &d.smooth_dofs);
         fe_values.reinit(cell);
-        fe_values.get_function_gradients(d.smooth, gradient);
+        fe_values.get_function_gradients(d.work, gradient);
         const double air = 1 - d.alpha[k];
         if (fluid_values)
           {
@@ -1503,8 +1544,11 @@ namespace vofdem
             sums[0] += air * JxW;
             sums[1] += air * fe_values.quadrature_point(q)[dim - 1] * JxW;
             sums[2] += air * u[q][dim - 1] * JxW;
-            sums[3] += gradient[q].norm() * JxW;
+            if (dim == 3)
+              sums[3] += gradient[q].norm() * JxW;
           }
+        if (dim == 2)
+          sums[3] += contour_length<dim>(cell, d.work);
       }
     ExactSum::reduce(sums, context.mpi_communicator);
     const double area = sums[0].value(), perimeter = sums[3].value();
