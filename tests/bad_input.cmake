@@ -58,3 +58,4 @@ vofdem_error_test(bad_input/vof_without_fluid PRM bad_input/vof_without_fluid.pr
 vofdem_error_test(bad_input/interface_without_vof PRM bad_input/interface_without_vof.prm MESSAGE "`Indicators = interface`" "no phase fraction")
 vofdem_error_test(bad_input/vof_courant_above_one PRM bad_input/vof_courant_above_one.prm MESSAGE "`Maximum Courant number`" "must lie in (0, 1)")
 vofdem_error_test(bad_input/vof_surface_tension_negative PRM bad_input/vof_surface_tension_negative.prm MESSAGE "`Surface tension coefficient`" "must be >= 0")
+vofdem_error_test(bad_input/vof_band_wider_than_domain PRM bad_input/vof_band_wider_than_domain.prm MESSAGE "`Band` in `subsection Adaptivity / subsection Interface indicator`" "wider than the domain")

@@ -1757,6 +1757,7 @@ namespace vofdem
       prm.enter_subsection("Interface indicator");
       band = prm.get_integer("Band");
       prm.leave_subsection();
+      max_level = prm.get_integer("Maximum level");
     }
 
     void
@@ -1766,6 +1767,23 @@ namespace vofdem
                   "`Indicators = interface` in `subsection Adaptivity` refines around the "
                   "free surface, but the scene has no phase fraction: set `Enabled = true` "
                   "in `subsection VOF`, or choose another indicator.");
+      // The band, 2 Band + 1 cells of the finest level, must be narrower than the domain.
+      double coarse = std::numeric_limits<double>::max();
+      for (const auto &cell : context.triangulation.cell_iterators_on_level(0))
+        coarse =
+          std::min(coarse, cell->minimum_vertex_distance()); // the coarse mesh is on every rank
+      const auto box   = GridTools::compute_bounding_box(context.triangulation);
+      double     width = std::numeric_limits<double>::max();
+      for (unsigned int d = 0; d < dim; ++d)
+        width = std::min(width, box.side_length(d));
+      const double finest = coarse / std::pow(2., max_level);
+      check_input((2 * band + 1) * finest < width,
+                  "`Band` in `subsection Adaptivity / subsection Interface indicator` is " +
+                    std::to_string(band) + " cells on each side: at `Maximum level` " +
+                    std::to_string(max_level) + " (cells of " + std::to_string(finest) +
+                    " m) the band is wider than the domain (" + std::to_string(width) +
+                    " m), so every cell would be refined. Reduce `Band` or raise `Maximum "
+                    "level`.");
     }
 
     void
@@ -1775,7 +1793,8 @@ namespace vofdem
     }
 
   private:
-    unsigned int band = 2;
+    unsigned int band      = 2;
+    unsigned int max_level = 10;
   };
 
   template class PhaseFraction<2>;
