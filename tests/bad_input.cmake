@@ -59,3 +59,7 @@ vofdem_error_test(bad_input/interface_without_vof PRM bad_input/interface_withou
 vofdem_error_test(bad_input/vof_courant_above_one PRM bad_input/vof_courant_above_one.prm MESSAGE "`Maximum Courant number`" "must lie in (0, 1)")
 vofdem_error_test(bad_input/vof_surface_tension_negative PRM bad_input/vof_surface_tension_negative.prm MESSAGE "`Surface tension coefficient`" "must be >= 0")
 vofdem_error_test(bad_input/vof_band_wider_than_domain PRM bad_input/vof_band_wider_than_domain.prm MESSAGE "`Band` in `subsection Adaptivity / subsection Interface indicator`" "wider than the domain")
+# Beds: DEM planes, the measurement slab, the pressure drop.
+vofdem_error_test(bad_input/dem_plane_malformed PRM bad_input/dem_plane_malformed.prm MESSAGE "`Planes` in `subsection DEM`" "x, y, z : nx, ny, nz")
+vofdem_error_test(bad_input/coupling_slab_inverted PRM bad_input/coupling_slab_inverted.prm MESSAGE "`Measurement slab` in `subsection Coupling`" "z1 < z2")
+vofdem_error_test(bad_input/fluid_pressure_drop_one_boundary PRM bad_input/fluid_pressure_drop_one_boundary.prm MESSAGE "`Pressure drop boundaries` in `subsection Fluid` needs two boundary names")

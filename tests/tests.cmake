@@ -161,9 +161,22 @@ vofdem_reference_test(coupling/void_fraction PRM scenes/coupling_void_fraction.p
 vofdem_reference_test(coupling/void_fraction_amr_np2 PRM scenes/coupling_void_fraction_amr.prm RANKS 2
   CHECKS "void_fraction_conservation_error<=1e-12,particles=500:0")
 vofdem_reference_test(coupling/settling_sphere PRM scenes/coupling_settling.prm
-  CHECKS "mean_particle_velocity_z=-0.18492:0.03,particles=1:0")
+  CHECKS "mean_particle_velocity_z=-0.18492:0.03,particles=1:0,momentum_balance_error<=1e-12")
 vofdem_reference_test(coupling/settling_sphere_np2 PRM scenes/coupling_settling.prm RANKS 2
-  CHECKS "mean_particle_velocity_z=-0.18492:0.03,particles=1:0")
+  CHECKS "mean_particle_velocity_z=-0.18492:0.03,particles=1:0,momentum_balance_error<=1e-12")
+# Packed bed: bed generation (fixture), then the fixed bed with upward flow on 1 and 2 ranks.
+vofdem_reference_test(coupling/bed_column PRM scenes/coupling_bed_column.prm
+  CHECKS "particles=4800:0,particle_centroid_z=0.0419982213988472:1e-4")
+set_tests_properties(coupling/bed_column PROPERTIES FIXTURES_SETUP coupling_bed)
+foreach(_ranks 1 2)
+  set(_name coupling/packed_bed)
+  if(_ranks EQUAL 2)
+    set(_name coupling/packed_bed_np2)
+  endif()
+  vofdem_reference_test(${_name} PRM scenes/coupling_packed_bed.prm RANKS ${_ranks}
+    CHECKS "slab_pressure_gradient=1916.09:0.03,slab_pressure_gradient=1868.63472333872:1e-6,slab_void_fraction=0.446677569108537:1e-9,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0")
+  set_tests_properties(${_name} PROPERTIES FIXTURES_REQUIRED coupling_bed)
+endforeach()
 
 # DEM materials: per-pair restitution with the walls and between grains
 vofdem_reference_test(dem/two_materials_wall PRM scenes/dem_two_materials_wall.prm

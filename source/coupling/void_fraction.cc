@@ -30,6 +30,8 @@
 #include <vofdem/fluid/fluid_solver.h>
 #include <vofdem/particles/particle_system.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -64,17 +66,34 @@ namespace vofdem
     int finest_level = -1;
 
     // forces and exchange
-    FluidSolver<dim>                          *fluid   = nullptr;
-    Drag::Law                                  drag    = nullptr;
-    bool                                       two_way = true;
+    FluidSolver<dim>   *fluid     = nullptr;
+    Drag::Law           drag      = nullptr;
+    bool                two_way   = true;
+    bool                filtered  = true;
+    double              bed_floor = 0, cross_section = 0;
+    bool                bed_floor_given = false;
+    std::vector<double> slab; // `Measurement slab`: z1, z2 or empty
+    /** Unit vector against gravity (the DEM's), for the bed statistics. */
+    Tensor<1, dim>                             up;
+    std::shared_ptr<CoefficientSource<dim>>    coefficients;
     double                                     rho = 1000, mu = 1e-3, rho_ref = 0;
     Tensor<1, dim>                             gravity;
     unsigned int                               fluid_force = 0;
     LinearAlgebra::distributed::Vector<double> fluid_fraction_old;
     double                                     time_of_old = -1, time_of_new = -1;
-    /** Per active cell: K_pf (kg/m^3/s) and the drag-weighted grain velocity <u_p>. */
-    std::vector<double>         cell_exchange;
-    std::vector<Tensor<1, dim>> cell_particle_velocity;
+    /** Q1 fields on the void fraction's dofs: K_pf (kg/m^3/s) and K_pf <u_p> (one vector per
+        component), spread with the grains' kernels, and the fluid velocity projected onto Q1
+        (lumped), which the kernels average for the `filtered` velocity at a grain. */
+    LinearAlgebra::distributed::Vector<double>                  exchange;
+    std::array<LinearAlgebra::distributed::Vector<double>, dim> exchange_velocity, projected;
+    /** Per locally owned grain (in the order of the cells and of particles_in_cell): its
+        entries [offset[g], offset[g + 1]), each a cell reached by its kernel and the weights
+        b_i = sum_q w(x_q) phi_i(x_q) JxW_q / W_p of that cell's dofs (sum of all b_i: 1). */
+    std::vector<unsigned int> grain_offset, grain_cell;
+    std::vector<double>       grain_weight;
+    /** Per (cell, quadrature point): 1 if in front of every DEM plane of `Planes`, else 0. */
+    std::vector<double>                                in_front;
+    std::vector<std::pair<Point<dim>, Tensor<1, dim>>> planes;
     /** Sums of the last force computation (this rank): the drag on the grains, and the
         exchange the fluid feels at the same fluid solution, int K (u_f - <u_p>) dV. */
     Tensor<1, dim> drag_sum, exchange_sum;
@@ -132,6 +151,27 @@ namespace vofdem
                       "DEM sub-steps per fluid step: the simulation's step is at most `Time "
                       "step` of `subsection DEM` times this; the fluid force on the grains is "
                       "held over the sub-steps.");
+    prm.declare_entry("Fluid velocity at grains",
+                      "filtered",
+                      Patterns::Selection("filtered|interpolated"),
+                      "The fluid velocity u_f in a grain's drag: `filtered` the FE velocity "
+                      "projected onto the void fraction's Q1 field and averaged with the "
+                      "grain's kernel (the same weights that spread its volume and its "
+                      "exchange, so the exchange the fluid feels is exactly minus the drag); "
+                      "`interpolated` its value at the grain's centre.");
+    prm.declare_entry("Bed bottom",
+                      "auto",
+                      Patterns::Anything(),
+                      "Height (along -g, m) of the bottom of the bed for `bed_height` and "
+                      "`bed_void_fraction`; `auto`: the lowest point of the mesh.");
+    prm.declare_entry("Measurement slab",
+                      "",
+                      Patterns::Anything(),
+                      "Two heights 'z1, z2' (along -g, m) of a slab inside a bed, like the "
+                      "pressure taps of an experiment: slab_void_fraction = 1 - (volume of "
+                      "the grains whose centres lie in it) / (slab volume), and, with the "
+                      "fluid, slab_pressure_gradient = the mean of -dp*/dz over it (Pa/m). "
+                      "Empty for none.");
     prm.declare_entry("Cell size factor",
                       "3",
                       Patterns::Double(0.),
@@ -179,6 +219,38 @@ namespace vofdem
     data->cell_factor   = prm.get_double("Cell size factor");
     data->drag          = Drag::by_name(prm.get("Drag model"));
     data->two_way       = prm.get_bool("Two-way");
+    data->filtered      = prm.get("Fluid velocity at grains") == "filtered";
+    {
+      const std::string text  = prm.get("Measurement slab");
+      const auto        parts = split_and_trim(text, ',');
+      data->slab.clear();
+      if (text.find_first_not_of(" \t") != std::string::npos)
+        {
+          for (const auto &part : parts)
+            {
+              char *end = nullptr;
+              data->slab.push_back(std::strtod(part.c_str(), &end));
+              check_input(!part.empty() && *end == '\0',
+                          "`Measurement slab` in `" + where + "`: '" + part +
+                            "' is not a number; give two heights 'z1, z2'.");
+            }
+          check_input(data->slab.size() == 2 && data->slab[0] < data->slab[1],
+                      "`Measurement slab` in `" + where +
+                        "` needs two heights 'z1, z2' with z1 < z2 (it is '" + text + "').");
+        }
+    }
+    {
+      const std::string bottom = prm.get("Bed bottom");
+      if (bottom != "auto")
+        {
+          char *end       = nullptr;
+          data->bed_floor = std::strtod(bottom.c_str(), &end);
+          check_input(!bottom.empty() && *end == '\0',
+                      "`Bed bottom` in `" + where + "` must be `auto` or a height in m (it is '" +
+                        bottom + "').");
+          data->bed_floor_given = true;
+        }
+    }
     prm.leave_subsection();
     prm.enter_subsection("Adaptivity");
     if (prm.get_integer("Frequency") > 0 || prm.get_integer("Initial cycles") > 0)
@@ -221,6 +293,36 @@ namespace vofdem
                     "`subsection Coupling` both must be the same vector (the buoyancy of the "
                     "grains comes from the fluid's pressure).");
       }
+    {
+      prm.enter_subsection("DEM");
+      const Point<3> g = get_point<3>(prm, "Gravity", "subsection DEM");
+      // The DEM's `Planes` (checked by the DEM): the kernels stop at them too.
+      data->planes.clear();
+      for (const auto &text : split_and_trim(prm.get("Planes"), ';'))
+        {
+          const auto parts = split_and_trim(text, ':');
+          if (parts.size() != 2)
+            continue;
+          const auto x0 = split_and_trim(parts[0], ','), n = split_and_trim(parts[1], ',');
+          if (x0.size() != 3 || n.size() != 3)
+            continue;
+          Point<dim>     point;
+          Tensor<1, dim> normal;
+          for (unsigned int c = 0; c < dim; ++c)
+            {
+              point[c]  = std::strtod(x0[c].c_str(), nullptr);
+              normal[c] = std::strtod(n[c].c_str(), nullptr);
+            }
+          data->planes.emplace_back(point, normal);
+        }
+      prm.leave_subsection();
+      double norm = 0;
+      for (unsigned int c = 0; c < dim; ++c)
+        norm += g[c] * g[c];
+      norm = std::sqrt(norm);
+      for (unsigned int c = 0; c < dim; ++c)
+        data->up[c] = norm > 0 ? -g[c] / norm : (c == dim - 1 ? 1. : 0.);
+    }
     check_input(data->alpha_min > 0 && data->alpha_min < 1,
                 "`Minimum void fraction` in `" + where + "` must lie in (0, 1).");
   }
@@ -244,8 +346,12 @@ namespace vofdem
     d.fluid_fraction.reinit(d.lumped_mass);
     d.fluid_fraction_old.reinit(d.lumped_mass);
     d.time_of_new = -1; // no rate across a mesh change
-    d.cell_exchange.assign(context.triangulation.n_active_cells(), 0.);
-    d.cell_particle_velocity.assign(context.triangulation.n_active_cells(), Tensor<1, dim>());
+    d.exchange.reinit(d.lumped_mass);
+    for (unsigned int c = 0; c < dim; ++c)
+      {
+        d.exchange_velocity[c].reinit(d.lumped_mass);
+        d.projected[c].reinit(d.lumped_mass);
+      }
     d.cell_of_active.assign(context.triangulation.n_active_cells(), {0, 0});
     for (const auto &cell : context.triangulation.active_cell_iterators())
       d.cell_of_active[cell->active_cell_index()] = {cell->level(), cell->index()};
@@ -283,7 +389,8 @@ namespace vofdem
     d.dofs.assign(n_cells * n_dofs, 0);
     d.boxes.assign(n_cells, BoundingBox<dim>());
     d.around.assign(n_cells, {});
-    d.accumulated.assign(n_cells * n_dofs, 0.);
+    d.accumulated.assign(n_cells * n_dofs * (dim + 1), 0.);
+    d.in_front.assign(n_cells * Data::n_q, 1.);
     d.touched_flag.assign(n_cells, 0);
     for (const auto &cell : d.dof_handler.active_cell_iterators())
       if (!cell->is_artificial())
@@ -296,7 +403,10 @@ namespace vofdem
           for (unsigned int q = 0; q < Data::n_q; ++q)
             {
               d.points[c * Data::n_q + q] = fv.quadrature_point(q);
-              d.JxW[c * Data::n_q + q]    = fv.JxW(q);
+              for (const auto &[x0, n] : d.planes)
+                if ((fv.quadrature_point(q) - x0) * n < 0)
+                  d.in_front[c * Data::n_q + q] = 0;
+              d.JxW[c * Data::n_q + q] = fv.JxW(q);
               for (unsigned int i = 0; i < n_dofs; ++i)
                 d.shape[(c * Data::n_q + q) * n_dofs + i] = fv.shape_value(i, q);
             }
@@ -361,6 +471,28 @@ namespace vofdem
            << " m) exceeds the smallest cell (" << h_finest
            << " m): the kernel must stay within the cells around a grain's cell. Lower it.";
     check_input(d.filter_length <= h_finest, filter.str());
+    // The bed statistics: the lowest and highest point of the mesh along -g, and the
+    // cross-section of the column (its volume over its height: a prismatic column).
+    {
+      double lo = std::numeric_limits<double>::max(), hi = -lo, volume = 0;
+      for (const auto &cell : context.triangulation.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            volume += cell->measure();
+            for (const unsigned int v : cell->vertex_indices())
+              {
+                const double z = d.up * cell->vertex(v);
+                lo             = std::min(lo, z);
+                hi             = std::max(hi, z);
+              }
+          }
+      lo     = Utilities::MPI::min(lo, context.mpi_communicator);
+      hi     = Utilities::MPI::max(hi, context.mpi_communicator);
+      volume = Utilities::MPI::sum(volume, context.mpi_communicator);
+      if (!d.bed_floor_given)
+        d.bed_floor = lo;
+      d.cross_section = volume / (hi - lo);
+    }
     compute();
     compute_forces();
   }
@@ -438,6 +570,17 @@ namespace vofdem
         const bool rate = d.time_of_old >= 0 && d.time_of_new > d.time_of_old;
         if (rate)
           fe_values.get_function_values(d.fluid_fraction_old, alpha_old);
+        std::vector<double>                  k(points.size());
+        std::array<std::vector<double>, dim> ku;
+        if (d.two_way)
+          {
+            fe_values.get_function_values(d.exchange, k);
+            for (unsigned int c = 0; c < dim; ++c)
+              {
+                ku[c].resize(points.size());
+                fe_values.get_function_values(d.exchange_velocity[c], ku[c]);
+              }
+          }
         for (unsigned int q = 0; q < points.size(); ++q)
           {
             const bool clipped = alpha[q] < d.alpha_min;
@@ -448,10 +591,12 @@ namespace vofdem
               coefficients.void_fraction_rate[q] +=
                 (std::max(alpha[q], d.alpha_min) - std::max(alpha_old[q], d.alpha_min)) /
                 (d.time_of_new - d.time_of_old);
-            if (d.two_way)
+            if (d.two_way && k[q] > 0)
               {
-                coefficients.exchange_coefficient[q] += d.cell_exchange[active_cell_index];
-                coefficients.particle_velocity[q] += d.cell_particle_velocity[active_cell_index];
+                // K_pf and K_pf <u_p> are spread with the same kernels: <u_p> = their ratio.
+                coefficients.exchange_coefficient[q] += k[q];
+                for (unsigned int c = 0; c < dim; ++c)
+                  coefficients.particle_velocity[q][c] += ku[c][q] / k[q];
               }
           }
       }
@@ -468,8 +613,9 @@ namespace vofdem
   void
   VoidFraction<dim>::attach_fluid(FluidSolver<dim> &fluid)
   {
-    data->fluid = &fluid;
-    fluid.add_coefficient_source(std::make_shared<CouplingCoefficients<dim, Data>>(context, *data));
+    data->fluid        = &fluid;
+    data->coefficients = std::make_shared<CouplingCoefficients<dim, Data>>(context, *data);
+    fluid.add_coefficient_source(data->coefficients);
   }
 
 
@@ -490,16 +636,70 @@ namespace vofdem
     auto                            &handler  = context.particles->handler();
     const unsigned int               diameter = context.particles->diameter_slot();
     const unsigned int               velocity = context.particles->velocity_slot();
-    std::fill(d.cell_exchange.begin(), d.cell_exchange.end(), 0.);
-    std::fill(d.cell_particle_velocity.begin(), d.cell_particle_velocity.end(), Tensor<1, dim>());
+    const unsigned int               n_dofs   = d.fe.n_dofs_per_cell();
+    const QGauss<dim>                cell_quadrature(fe.degree + 1);
+
+    // The fluid velocity projected onto the Q1 field with the lumped mass,
+    // u~_i = int phi_i u / m_i, on the cells the kernels reach and their neighbours.
+    FEValues<dim>                        fc(context.mapping,
+                     fe,
+                     cell_quadrature,
+                     update_values | update_JxW_values | update_quadrature_points);
+    FEValues<dim>                        fq(context.mapping, d.fe, cell_quadrature, update_values);
+    std::vector<Tensor<1, dim>>          u_cell(cell_quadrature.size());
+    std::vector<types::global_dof_index> cell_dofs(n_dofs);
+    if (d.filtered)
+      {
+        std::array<Vector<double>, dim> local;
+        for (auto &l : local)
+          l.reinit(n_dofs);
+        for (unsigned int c = 0; c < dim; ++c)
+          d.projected[c] = 0;
+        for (const auto &cell : fluid_dofs.active_cell_iterators())
+          {
+            if (!cell->is_locally_owned())
+              continue;
+            const typename DoFHandler<dim>::active_cell_iterator vf_cell(&context.triangulation,
+                                                                         cell->level(),
+                                                                         cell->index(),
+                                                                         &d.dof_handler);
+            fc.reinit(cell);
+            fq.reinit(vf_cell);
+            fc[velocities].get_function_values(solution, u_cell);
+            for (auto &l : local)
+              l = 0;
+            for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
+              for (unsigned int i = 0; i < n_dofs; ++i)
+                {
+                  const double phi = fq.shape_value(i, q) * fc.JxW(q);
+                  for (unsigned int c = 0; c < dim; ++c)
+                    local[c][i] += phi * u_cell[q][c];
+                }
+            vf_cell->get_dof_indices(cell_dofs);
+            for (unsigned int c = 0; c < dim; ++c)
+              d.constraints.distribute_local_to_global(local[c], cell_dofs, d.projected[c]);
+          }
+        for (unsigned int c = 0; c < dim; ++c)
+          {
+            auto &v = d.projected[c];
+            v.compress(VectorOperation::add);
+            for (const auto i : v.locally_owned_elements())
+              if (!d.constraints.is_constrained(i))
+                v[i] /= d.lumped_mass[i];
+            v.update_ghost_values();
+            d.constraints.distribute(v);
+            v.update_ghost_values();
+          }
+      }
+
+    // Drag, -V_p grad p and the kernel-spread exchange K_pf, K_pf u_p.
     std::vector<Point<dim>>     unit;
     std::vector<Tensor<1, dim>> u, grad_p;
     std::vector<double>         alpha;
-    std::vector<Tensor<1, dim>> u_cell;
-    const QGauss<dim>           cell_quadrature(fe.degree + 1);
-    FEValues<dim> fc(context.mapping, fe, cell_quadrature, update_values | update_JxW_values);
-    d.drag_sum     = Tensor<1, dim>();
-    d.exchange_sum = Tensor<1, dim>();
+    d.drag_sum                = Tensor<1, dim>();
+    d.exchange_sum            = Tensor<1, dim>();
+    const unsigned int stride = (dim + 1) * n_dofs; // K, then K u_p by component
+    unsigned int       g      = 0;                  // grain, in the order of compute()
     for (const auto &cell : fluid_dofs.active_cell_iterators())
       {
         if (!cell->is_locally_owned())
@@ -517,7 +717,8 @@ namespace vofdem
         u.resize(n);
         grad_p.resize(n);
         alpha.resize(n);
-        fv[velocities].get_function_values(solution, u);
+        if (!d.filtered)
+          fv[velocities].get_function_values(solution, u);
         fv[pressure].get_function_gradients(solution, grad_p);
         const typename DoFHandler<dim>::active_cell_iterator vf_cell(&context.triangulation,
                                                                      cell->level(),
@@ -526,17 +727,32 @@ namespace vofdem
         FEValues<dim> fa(context.mapping, d.fe, at_grains, update_values);
         fa.reinit(vf_cell);
         fa.get_function_values(d.fluid_fraction, alpha);
-        double         sum_gamma = 0;
-        Tensor<1, dim> sum_gamma_u;
-        unsigned int   k = 0;
+        unsigned int k = 0;
         for (auto &particle : grains)
           {
+            AssertIndexRange(g + 1, d.grain_offset.size());
             auto           props = particle.get_properties();
             const double   dp    = props[diameter];
             const double   vp    = dim == 3 ? M_PI * dp * dp * dp / 6 : M_PI * dp * dp / 4;
             Tensor<1, dim> up;
             for (unsigned int c = 0; c < dim; ++c)
               up[c] = props[velocity + c];
+            const unsigned int begin = d.grain_offset[g], end = d.grain_offset[g + 1];
+            if (d.filtered)
+              {
+                // u_f = sum over the kernel's cells and dofs of b_i u~_i
+                Tensor<1, dim> uf;
+                for (unsigned int e = begin; e < end; ++e)
+                  {
+                    const unsigned int             c = d.grain_cell[e];
+                    const double                  *b = &d.grain_weight[e * n_dofs];
+                    const types::global_dof_index *i = &d.dofs[c * n_dofs];
+                    for (unsigned int j = 0; j < n_dofs; ++j)
+                      for (unsigned int m = 0; m < dim; ++m)
+                        uf[m] += b[j] * d.projected[m](i[j]);
+                  }
+                u[k] = uf;
+              }
             const double         eps   = std::max(alpha[k], d.alpha_min);
             const Tensor<1, dim> slip  = u[k] - up;
             const double         gamma = d.drag(eps, slip.norm(), dp, d.rho, d.mu);
@@ -545,20 +761,83 @@ namespace vofdem
             d.drag_sum += gamma * slip;
             for (unsigned int c = 0; c < dim; ++c)
               props[d.fluid_force + c] = f[c];
-            sum_gamma += gamma;
-            sum_gamma_u += gamma * up;
+            // The exchange, spread with the weights that spread the grain's volume.
+            for (unsigned int e = begin; e < end; ++e)
+              {
+                const double *b   = &d.grain_weight[e * n_dofs];
+                double       *acc = &d.accumulated[d.grain_cell[e] * stride];
+                for (unsigned int j = 0; j < n_dofs; ++j)
+                  {
+                    acc[j] += gamma * b[j];
+                    for (unsigned int m = 0; m < dim; ++m)
+                      acc[(m + 1) * n_dofs + j] += gamma * up[m] * b[j];
+                  }
+              }
             ++k;
+            ++g;
           }
-        const unsigned int i        = cell->active_cell_index();
-        d.cell_exchange[i]          = sum_gamma / cell->measure();
-        d.cell_particle_velocity[i] = sum_gamma > 0 ? sum_gamma_u / sum_gamma : Tensor<1, dim>();
-        // What the fluid feels from this cell at the same solution: int K (u_f - <u_p>) dV.
-        fc.reinit(cell);
-        u_cell.resize(cell_quadrature.size());
-        fc[velocities].get_function_values(solution, u_cell);
-        for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
-          d.exchange_sum +=
-            d.cell_exchange[i] * (u_cell[q] - d.cell_particle_velocity[i]) * fc.JxW(q);
+      }
+    AssertDimension(g + 1, d.grain_offset.size());
+
+    // Assemble K_pf and K_pf u_p on the cells the kernels reached, lumped projection.
+    d.exchange = 0;
+    for (unsigned int m = 0; m < dim; ++m)
+      d.exchange_velocity[m] = 0;
+    Vector<double> local(n_dofs);
+    for (const unsigned int c : d.touched)
+      {
+        std::copy(d.dofs.begin() + c * n_dofs,
+                  d.dofs.begin() + (c + 1) * n_dofs,
+                  cell_dofs.begin());
+        for (unsigned int m = 0; m <= dim; ++m)
+          {
+            for (unsigned int j = 0; j < n_dofs; ++j)
+              {
+                local[j] = d.accumulated[c * stride + m * n_dofs + j];
+                d.accumulated[c * stride + m * n_dofs + j] = 0;
+              }
+            d.constraints.distribute_local_to_global(local,
+                                                     cell_dofs,
+                                                     m == 0 ? d.exchange :
+                                                              d.exchange_velocity[m - 1]);
+          }
+      }
+    for (unsigned int m = 0; m <= dim; ++m)
+      {
+        auto &v = m == 0 ? d.exchange : d.exchange_velocity[m - 1];
+        v.compress(VectorOperation::add);
+        for (const auto i : v.locally_owned_elements())
+          if (!d.constraints.is_constrained(i))
+            v[i] /= d.lumped_mass[i];
+        v.update_ghost_values();
+        d.constraints.distribute(v);
+        v.update_ghost_values();
+      }
+
+    // What the fluid feels at the same solution, int K (u_f - <u_p>) dV, through the
+    // coefficients the fluid's assembly reads (CouplingCoefficients::fill).
+    if (d.coefficients != nullptr && d.two_way)
+      {
+        std::vector<double> k_dofs(n_dofs);
+        for (const auto &cell : fluid_dofs.active_cell_iterators())
+          if (cell->is_locally_owned())
+            {
+              const typename DoFHandler<dim>::active_cell_iterator vf_cell(&context.triangulation,
+                                                                           cell->level(),
+                                                                           cell->index(),
+                                                                           &d.dof_handler);
+              vf_cell->get_dof_values(d.exchange, k_dofs.begin(), k_dofs.end());
+              if (*std::max_element(k_dofs.begin(), k_dofs.end()) <= 0)
+                continue;
+              fc.reinit(cell);
+              fc[velocities].get_function_values(solution, u_cell);
+              FluidCoefficients<dim> kc;
+              kc.resize(cell_quadrature.size());
+              d.coefficients->fill(cell->active_cell_index(), fc.get_quadrature_points(), kc);
+              for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
+                d.exchange_sum +=
+                  kc.exchange_coefficient[q] * (u_cell[q] - kc.particle_velocity[q]) * fc.JxW(q);
+            }
       }
   }
 
@@ -574,13 +853,18 @@ namespace vofdem
     const unsigned int diameter = context.particles->diameter_slot();
     const double       L2       = d.filter_length * d.filter_length;
     const unsigned int n_q = Data::n_q, n_dofs = d.fe.n_dofs_per_cell();
-    const double       L = d.filter_length;
-    d.solid              = 0;
+    const unsigned int stride = (dim + 1) * n_dofs;
+    const double       L      = d.filter_length;
+    d.solid                   = 0;
     Vector<double>                       local(n_dofs);
     std::vector<types::global_dof_index> cell_dofs(n_dofs);
-    d.accumulated.resize(context.triangulation.n_active_cells() * n_dofs, 0.);
+    d.accumulated.resize(context.triangulation.n_active_cells() * stride, 0.);
     auto &is_touched = d.touched_flag;
-    is_touched.resize(context.triangulation.n_active_cells(), 0);
+    is_touched.assign(context.triangulation.n_active_cells(), 0);
+    d.touched.clear();
+    d.grain_offset.assign(1, 0);
+    d.grain_cell.clear();
+    d.grain_weight.clear();
     for (const auto &tria_cell : context.triangulation.active_cell_iterators())
       {
         if (!tria_cell->is_locally_owned() || handler.n_particles_in_cell(tria_cell) == 0)
@@ -593,22 +877,22 @@ namespace vofdem
             const double     dp = particle.get_properties()[diameter];
             const double     volume =
               dim == 3 ? M_PI * dp * dp * dp / 6 : M_PI * dp * dp / 4; // per unit depth in 2D
-            // The kernel at the points of the cells it reaches, and its integral.
+            // The kernel at the points of the cells it reaches (inside the domain and in
+            // front of the DEM's planes), and its integral.
             double total = 0;
             for (unsigned int k = 0; k < near.size(); ++k)
               {
                 const unsigned int c    = near[k];
                 double            *w    = &d.kernel[k * n_q];
-                bool               far  = false;
                 const auto        &box  = d.boxes[c];
                 double             gap2 = 0;
                 for (unsigned int e = 0; e < dim; ++e)
                   {
-                    const double g =
+                    const double gap =
                       std::max({box.lower_bound(e) - x[e], x[e] - box.upper_bound(e), 0.});
-                    gap2 += g * g;
+                    gap2 += gap * gap;
                   }
-                far = gap2 >= L2;
+                const bool far = gap2 >= L2;
                 for (unsigned int q = 0; q < n_q; ++q)
                   {
                     double kq = 0;
@@ -616,7 +900,7 @@ namespace vofdem
                       {
                         const double r2 = (d.points[c * n_q + q] - x).norm_square();
                         if (r2 < L2)
-                          kq = (1 - r2 / L2) * (1 - r2 / L2);
+                          kq = (1 - r2 / L2) * (1 - r2 / L2) * d.in_front[c * n_q + q];
                       }
                     w[q] = kq;
                     total += kq * d.JxW[c * n_q + q];
@@ -625,42 +909,52 @@ namespace vofdem
             AssertThrow(total > 0,
                         ExcMessage("`Filter length` (" + std::to_string(L) + " m) of `" + where +
                                    "` is too short for the quadrature of the cells: raise it."));
+            // The weights b_i of each cell reached, and the grain's volume V_p b_i.
             for (unsigned int k = 0; k < near.size(); ++k)
               {
-                const unsigned int c   = near[k];
-                const double      *w   = &d.kernel[k * n_q];
-                double            *acc = &d.accumulated[c * n_dofs];
+                const unsigned int c       = near[k];
+                const double      *w       = &d.kernel[k * n_q];
+                bool               reached = false;
+                for (unsigned int q = 0; q < n_q && !reached; ++q)
+                  reached = w[q] > 0;
+                if (!reached)
+                  continue;
+                if (!is_touched[c])
+                  {
+                    is_touched[c] = 1;
+                    d.touched.push_back(c);
+                  }
+                d.grain_cell.push_back(c);
+                d.grain_weight.resize(d.grain_weight.size() + n_dofs, 0.);
+                double *b = &d.grain_weight[d.grain_weight.size() - n_dofs];
                 for (unsigned int q = 0; q < n_q; ++q)
                   if (w[q] > 0)
                     {
-                      if (!is_touched[c])
-                        {
-                          is_touched[c] = 1;
-                          d.touched.push_back(c);
-                        }
-                      const double  fac = volume / total * w[q] * d.JxW[c * n_q + q];
+                      const double  fac = w[q] * d.JxW[c * n_q + q] / total;
                       const double *phi = &d.shape[(c * n_q + q) * n_dofs];
                       for (unsigned int i = 0; i < n_dofs; ++i)
-                        acc[i] += fac * phi[i];
+                        b[i] += fac * phi[i];
                     }
+                double *acc = &d.accumulated[c * stride];
+                for (unsigned int i = 0; i < n_dofs; ++i)
+                  acc[i] += volume * b[i];
               }
+            d.grain_offset.push_back(d.grain_cell.size());
           }
       }
-    // Assemble once per cell the grains reached.
+    // Assemble once per cell the grains reached (the list is kept for the exchange).
     for (const unsigned int c : d.touched)
       {
         for (unsigned int i = 0; i < n_dofs; ++i)
           {
-            local[i]                      = d.accumulated[c * n_dofs + i];
-            d.accumulated[c * n_dofs + i] = 0;
+            local[i]                      = d.accumulated[c * stride + i];
+            d.accumulated[c * stride + i] = 0;
           }
         std::copy(d.dofs.begin() + c * n_dofs,
                   d.dofs.begin() + (c + 1) * n_dofs,
                   cell_dofs.begin());
         d.constraints.distribute_local_to_global(local, cell_dofs, d.solid);
-        is_touched[c] = 0;
       }
-    d.touched.clear();
     d.solid.compress(VectorOperation::add);
     d.fluid_fraction_old = d.fluid_fraction;
     d.time_of_old        = d.time_of_new;
@@ -701,13 +995,68 @@ namespace vofdem
               minimum = std::min(minimum, values[q]);
             }
         }
+    sums.resize(4); // and the sums of the grains' heights above the bed bottom and their count
     for (const auto &particle : context.particles->handler())
       {
         const double dp = particle.get_properties()[context.particles->diameter_slot()];
         sums[1] += dim == 3 ? M_PI * dp * dp * dp / 6 : M_PI * dp * dp / 4;
+        sums[3] += d.up * particle.get_location() - d.bed_floor;
       }
     ExactSum::reduce(sums, context.mpi_communicator);
     const double solid = sums[0].value(), grains = sums[1].value();
+    const double n_grains = context.particles->handler().n_global_particles();
+    // A bed of uniform density from the bottom to H has its grain centres at H/2 on average.
+    const double height = n_grains > 0 ? 2 * sums[3].value() / n_grains : 0.;
+    statistics.add("bed_height", height);
+    statistics.add("bed_void_fraction", height > 0 ? 1 - grains / (d.cross_section * height) : 1.);
+    if (d.slab.size() == 2)
+      {
+        // The slab: the grains whose centres lie in it, its volume and, with the fluid,
+        // the integral of -dp*/dz (from the quadrature points inside it: exact when z1 and
+        // z2 lie on cell faces).
+        std::vector<ExactSum> slab(3);
+        for (const auto &particle : context.particles->handler())
+          {
+            const double z = d.up * particle.get_location();
+            if (z >= d.slab[0] && z < d.slab[1])
+              {
+                const double dp = particle.get_properties()[context.particles->diameter_slot()];
+                slab[0] += dim == 3 ? M_PI * dp * dp * dp / 6 : M_PI * dp * dp / 4;
+              }
+          }
+        if (d.fluid != nullptr)
+          {
+            const auto                      &fluid_dofs = d.fluid->get_dof_handler();
+            const QGauss<dim>                q(fluid_dofs.get_fe().degree + 1);
+            FEValues<dim>                    fv(context.mapping,
+                             fluid_dofs.get_fe(),
+                             q,
+                             update_gradients | update_quadrature_points | update_JxW_values);
+            std::vector<Tensor<1, dim>>      grad_p(q.size());
+            const FEValuesExtractors::Scalar pressure(dim);
+            for (const auto &cell : fluid_dofs.active_cell_iterators())
+              if (cell->is_locally_owned())
+                {
+                  fv.reinit(cell);
+                  fv[pressure].get_function_gradients(d.fluid->get_solution(), grad_p);
+                  for (unsigned int k = 0; k < q.size(); ++k)
+                    {
+                      const double z = d.up * fv.quadrature_point(k);
+                      if (z >= d.slab[0] && z <= d.slab[1])
+                        {
+                          slab[1] += fv.JxW(k);
+                          slab[2] += -(d.up * grad_p[k]) * fv.JxW(k);
+                        }
+                    }
+                }
+          }
+        ExactSum::reduce(slab, context.mpi_communicator);
+        const double volume =
+          d.fluid != nullptr ? slab[1].value() : d.cross_section * (d.slab[1] - d.slab[0]);
+        statistics.add("slab_void_fraction", 1 - slab[0].value() / volume);
+        if (d.fluid != nullptr)
+          statistics.add("slab_pressure_gradient", slab[2].value() / volume);
+      }
     statistics.add("grain_volume", grains);
     statistics.add("solid_volume", solid);
     statistics.add("void_fraction_conservation_error",

@@ -222,6 +222,19 @@ namespace vofdem
                       "File in the output folder that the settle stage writes: the grains in "
                       "the LIGGGHTS data format that `Method = file` of `subsection Particles "
                       "/ subsection Insertion` reads, for a later (coupled) scene to start from.");
+    prm.declare_entry("Planes",
+                      "",
+                      Patterns::Anything(),
+                      "Wall planes besides the boundaries, separated by ';', each 'x, y, z : "
+                      "nx, ny, nz': a point on the plane and its normal towards the side "
+                      "of the grains (for example a distributor plate that holds a bed above "
+                      "a fluid inlet; the fluid passes through it). Walls with friction and "
+                      "`Wall material`; empty for none.");
+    prm.declare_entry("Fixed grains",
+                      "false",
+                      Patterns::Bool(),
+                      "A fixed bed: the grains do not move (no contacts, no integration, no "
+                      "DEM sub-steps); the coupling still computes their fluid forces.");
     prm.declare_entry("Skin",
                       "5e-4",
                       Patterns::Double(0.),
@@ -345,6 +358,37 @@ namespace vofdem
     settle_energy             = prm.get_double("Settle kinetic energy");
     settle_time               = prm.get_double("Settle minimum time");
     bed_file                  = prm.get("Bed file");
+    fixed_grains              = prm.get_bool("Fixed grains");
+    extra_planes.clear();
+    for (const auto &text : split_and_trim(prm.get("Planes"), ';'))
+      {
+        if (text.empty())
+          continue;
+        const auto parts   = split_and_trim(text, ':');
+        const auto numbers = [&](const std::string &vector) {
+          std::vector<double> v;
+          for (const auto &t : split_and_trim(vector, ','))
+            {
+              char        *end = nullptr;
+              const double x   = std::strtod(t.c_str(), &end);
+              check_input(!t.empty() && *end == '\0',
+                          "`Planes` in `" + where + "`: '" + text +
+                            "' is not 'x, y, z : nx, ny, nz' (a point and a normal).");
+              v.push_back(x);
+            }
+          check_input(v.size() == 3,
+                      "`Planes` in `" + where + "`: '" + text +
+                        "' is not 'x, y, z : nx, ny, nz' (a point and a normal).");
+          return Vector3({v[0], v[1], v[2]});
+        };
+        check_input(parts.size() == 2,
+                    "`Planes` in `" + where + "`: '" + text +
+                      "' is not 'x, y, z : nx, ny, nz' (a point and a normal).");
+        const Vector3 point = numbers(parts[0]), normal = numbers(parts[1]);
+        check_input(normal.norm() > 0,
+                    "`Planes` in `" + where + "`: the normal of '" + text + "' is zero.");
+        extra_planes.push_back({point, normal / normal.norm()});
+      }
     check_input(settle_energy == 0 ||
                   (!bed_file.empty() && bed_file.find('/') == std::string::npos),
                 "`Bed file` in `" + where +
@@ -507,6 +551,19 @@ namespace vofdem
                       "' brings the count to " + std::to_string(walls.size() + found.size()) + ".");
         walls.insert(walls.end(), found.begin(), found.end());
       }
+    // The planes of `Planes`: walls with friction, not tied to a boundary.
+    for (const auto &[point, normal] : extra_planes)
+      {
+        Wall wall;
+        wall.point    = point;
+        wall.normal   = normal;
+        wall.friction = true;
+        wall.boundary = numbers::invalid_unsigned_int;
+        walls.push_back(wall);
+      }
+    check_input(walls.size() <= 64,
+                "The DEM supports at most 64 walls; with `Planes` of `" + where + "` there are " +
+                  std::to_string(walls.size()) + ".");
   }
 
 
@@ -515,6 +572,13 @@ namespace vofdem
   void
   DEMSolver<dim>::set_initial_conditions()
   {
+    if (fixed_grains)
+      for (auto &particle : particles.handler())
+        {
+          auto props = particle.get_properties();
+          for (unsigned int c = 0; c < 3; ++c)
+            props[velocity + c] = props[omega + c] = 0; // a fixed bed is at rest
+        }
     // The inserted grains (a file may hold several sizes): the smallest sets
     // the contact time, the largest the reach of the neighbour search.
     double d_min = std::numeric_limits<double>::max(), d_max = 0;
@@ -956,6 +1020,8 @@ namespace vofdem
   void
   DEMSolver<dim>::advance()
   {
+    if (fixed_grains)
+      return; // a fixed bed: nothing moves, nothing to integrate
     // Sub-steps of at most `Time step` within the simulation's step (the fluid's
     // step with `Coupling interval` > 1); the fluid force is held over them.
     const unsigned int n = std::max<unsigned int>(1,

@@ -411,6 +411,8 @@ namespace vofdem
     double                          force_velocity = 1, force_length = 1;
     std::vector<Point<dim>>         pressure_points;
     std::vector<types::boundary_id> flow_rate_boundaries;
+    /** `Pressure drop boundaries`: the two boundaries of pressure_drop, or empty. */
+    std::vector<types::boundary_id> pressure_drop_boundaries;
 
     // State.
     std::unique_ptr<FESystem<dim>> fe;
@@ -662,6 +664,12 @@ namespace vofdem
                       Patterns::Anything(),
                       "Boundary names, comma separated: flow_rate_<name> = integral of "
                       "alpha u.n (m^3/s, per unit depth in 2D).");
+    prm.declare_entry("Pressure drop boundaries",
+                      "",
+                      Patterns::Anything(),
+                      "Two boundary names 'a, b': pressure_drop = mean p* over a minus mean "
+                      "p* over b (Pa), for example the inlet and the outlet of a bed; empty "
+                      "for none.");
     prm.leave_subsection();
   }
 
@@ -834,6 +842,19 @@ namespace vofdem
     for (const auto &name : split_and_trim(prm.get("Flow rate boundaries"), ','))
       flow_rate_boundaries.push_back(
         context.boundaries.id(name, "Flow rate boundaries` in `subsection Fluid"));
+    pressure_drop_boundaries.clear();
+    {
+      const auto names = split_and_trim(prm.get("Pressure drop boundaries"), ',');
+      check_input(prm.get("Pressure drop boundaries").find_first_not_of(" \t") ==
+                      std::string::npos ||
+                    names.size() == 2,
+                  "`Pressure drop boundaries` in `subsection Fluid` needs two boundary names "
+                  "'a, b' (or nothing).");
+      if (names.size() == 2)
+        for (const auto &name : names)
+          pressure_drop_boundaries.push_back(
+            context.boundaries.id(name, "Pressure drop boundaries` in `subsection Fluid"));
+    }
     prm.leave_subsection();
 
     // Boundary conditions, by name.
@@ -1983,6 +2004,37 @@ namespace vofdem
           statistics.add("pressure_" + std::to_string(i + 1), values[i]);
         if (values.size() == 2)
           statistics.add("pressure_difference", values[0] - values[1]);
+      }
+
+    // The drop of the mean p* between two boundaries.
+    if (pressure_drop_boundaries.size() == 2)
+      {
+        const QGauss<dim - 1> q_face(velocity_degree + 1);
+        FEFaceValues<dim>     face_values(context.mapping,
+                                      *fe,
+                                      q_face,
+                                      update_values | update_JxW_values);
+        std::vector<double>   pf(q_face.size());
+        std::vector<ExactSum> sums(4); // int p* and area, of each boundary
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          if (cell->is_locally_owned() && cell->at_boundary())
+            for (const auto f : cell->face_indices())
+              if (cell->face(f)->at_boundary())
+                for (unsigned int b = 0; b < 2; ++b)
+                  if (cell->face(f)->boundary_id() == pressure_drop_boundaries[b])
+                    {
+                      face_values.reinit(cell, f);
+                      face_values[pressure].get_function_values(present, pf);
+                      for (unsigned int q = 0; q < q_face.size(); ++q)
+                        {
+                          sums[2 * b] += pf[q] * face_values.JxW(q);
+                          sums[2 * b + 1] += face_values.JxW(q);
+                        }
+                    }
+        ExactSum::reduce(sums, comm);
+        const double a = sums[1].value(), b = sums[3].value();
+        statistics.add("pressure_drop",
+                       (a > 0 ? sums[0].value() / a : 0.) - (b > 0 ? sums[2].value() / b : 0.));
       }
 
     // Flow rates through boundaries.

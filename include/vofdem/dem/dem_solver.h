@@ -10,6 +10,7 @@
 #include <vofdem/core/physics.h>
 #include <vofdem/dem/contact_laws.h>
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -54,7 +55,8 @@ namespace vofdem
     double
     maximum_time_step() const override
     {
-      return time_step * coupling_interval;
+      // A fixed bed does not limit the step.
+      return fixed_grains ? std::numeric_limits<double>::max() : time_step * coupling_interval;
     }
 
     void
@@ -177,7 +179,10 @@ namespace vofdem
     double       settle_energy    = 0; // J; 0: no settle stage
     double       settle_time      = 0;
     std::string  bed_file;
-    bool         settled = false;
+    bool         fixed_grains = false;
+    /** `Planes`: a point and the unit normal towards the grains. */
+    std::vector<std::pair<DEM::Vector3, DEM::Vector3>> extra_planes;
+    bool                                               settled = false;
 
     /** Write the grains to `bed_file` in the output folder (LIGGGHTS data format). */
     void
