@@ -164,6 +164,13 @@ vofdem_reference_test(coupling/settling_sphere PRM scenes/coupling_settling.prm
   CHECKS "mean_particle_velocity_z=-0.18492:0.03,particles=1:0,momentum_balance_error<=1e-12")
 vofdem_reference_test(coupling/settling_sphere_np2 PRM scenes/coupling_settling.prm RANKS 2
   CHECKS "mean_particle_velocity_z=-0.18492:0.03,particles=1:0,momentum_balance_error<=1e-12")
+vofdem_reference_test(coupling/settling_sphere_updated PRM scenes/coupling_settling_updated.prm
+  CHECKS "mean_particle_velocity_z=-0.18492:0.03,particles=1:0,momentum_balance_error<=1e-12")
+# Pressure-gradient and viscous forces on fixed grains in Poiseuille flow (last row: each within
+# 1 % of 4 V_p 2 mu U / h^2; their sum, the stress force, below 6e-9 N = 1.4 % of either, which
+# fails if either has the wrong sign).
+vofdem_reference_test(coupling/poiseuille_forces PRM scenes/coupling_poiseuille_forces.prm
+  CHECKS "total_pressure_force=4.18879e-7:0.01,total_viscous_force=4.18879e-7:0.01,total_stress_force=5.5e-10:10")
 # Packed bed: bed generation (fixture), then the fixed bed with upward flow on 1 and 2 ranks.
 vofdem_reference_test(coupling/bed_column PRM scenes/coupling_bed_column.prm
   CHECKS "particles=4800:0,particle_centroid_z=0.0419982213988472:1e-4")

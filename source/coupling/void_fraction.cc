@@ -86,6 +86,12 @@ namespace vofdem
         (lumped), which the kernels average for the `filtered` velocity at a grain. */
     LinearAlgebra::distributed::Vector<double>                  exchange;
     std::array<LinearAlgebra::distributed::Vector<double>, dim> exchange_velocity, projected;
+    /** div tau of the fluid, reconstructed on the Q1 field (weak form, lumped mass), by
+        component, for the viscous force V_p div tau on the grains. */
+    std::array<LinearAlgebra::distributed::Vector<double>, dim> stress_divergence;
+    bool           viscous_force = true, updated = false;
+    unsigned int   drag_coefficient_slot = 0, drag_velocity_slot = 0;
+    Tensor<1, dim> pressure_force_sum, viscous_force_sum;
     /** Per locally owned grain (in the order of the cells and of particles_in_cell): its
         entries [offset[g], offset[g + 1]), each a cell reached by its kernel and the weights
         b_i = sum_q w(x_q) phi_i(x_q) JxW_q / W_p of that cell's dofs (sum of all b_i: 1). */
@@ -159,6 +165,20 @@ namespace vofdem
                       "grain's kernel (the same weights that spread its volume and its "
                       "exchange, so the exchange the fluid feels is exactly minus the drag); "
                       "`interpolated` its value at the grain's centre.");
+    prm.declare_entry("Viscous force",
+                      "true",
+                      Patterns::Bool(),
+                      "Add V_p div tau to the force on each grain (seed Table 1), with div "
+                      "tau reconstructed on the Q1 field (weak form, lumped mass) and "
+                      "filtered with the grain's kernel.");
+    prm.declare_entry("Fluid forces in sub-steps",
+                      "held",
+                      Patterns::Selection("held|updated"),
+                      "`held`: the fluid force of the last coupling update acts unchanged in "
+                      "every DEM sub-step; `updated`: the drag is recomputed in every "
+                      "sub-step from the grain's velocity then, gamma (u_f - u_p(t)), with "
+                      "gamma and u_f of the last update (stable for longer `Coupling "
+                      "interval`s).");
     prm.declare_entry("Bed bottom",
                       "auto",
                       Patterns::Anything(),
@@ -197,6 +217,9 @@ namespace vofdem
       , data(std::make_unique<Data>(context))
   {
     data->fluid_force = context.particles->layout().add("fluid_force", dim, true);
+    // For `Fluid forces in sub-steps = updated`: the drag's gamma and u_f of the last update.
+    data->drag_coefficient_slot = context.particles->layout().add("drag_coefficient", 1, false);
+    data->drag_velocity_slot = context.particles->layout().add("drag_fluid_velocity", dim, false);
   }
 
 
@@ -220,6 +243,8 @@ namespace vofdem
     data->drag          = Drag::by_name(prm.get("Drag model"));
     data->two_way       = prm.get_bool("Two-way");
     data->filtered      = prm.get("Fluid velocity at grains") == "filtered";
+    data->viscous_force = prm.get_bool("Viscous force");
+    data->updated       = prm.get("Fluid forces in sub-steps") == "updated";
     {
       const std::string text  = prm.get("Measurement slab");
       const auto        parts = split_and_trim(text, ',');
@@ -351,6 +376,7 @@ namespace vofdem
       {
         d.exchange_velocity[c].reinit(d.lumped_mass);
         d.projected[c].reinit(d.lumped_mass);
+        d.stress_divergence[c].reinit(d.lumped_mass);
       }
     d.cell_of_active.assign(context.triangulation.n_active_cells(), {0, 0});
     for (const auto &cell : context.triangulation.active_cell_iterators())
@@ -640,21 +666,33 @@ namespace vofdem
     const QGauss<dim>                cell_quadrature(fe.degree + 1);
 
     // The fluid velocity projected onto the Q1 field with the lumped mass,
-    // u~_i = int phi_i u / m_i, on the cells the kernels reach and their neighbours.
-    FEValues<dim>                        fc(context.mapping,
+    // u~_i = int phi_i u / m_i, and div tau in the weak form, -int tau . grad phi_i
+    // + int_boundary phi_i tau n, over m_i.
+    FEValues<dim> fc(context.mapping,
                      fe,
                      cell_quadrature,
-                     update_values | update_JxW_values | update_quadrature_points);
-    FEValues<dim>                        fq(context.mapping, d.fe, cell_quadrature, update_values);
+                     update_values | update_gradients | update_JxW_values |
+                       update_quadrature_points);
+    FEValues<dim> fq(context.mapping, d.fe, cell_quadrature, update_values | update_gradients);
     std::vector<Tensor<1, dim>>          u_cell(cell_quadrature.size());
+    std::vector<Tensor<2, dim>>          grad_u(cell_quadrature.size());
+    const QGauss<dim - 1>                face_quadrature(fe.degree + 1);
+    FEFaceValues<dim>                    ff(context.mapping,
+                         fe,
+                         face_quadrature,
+                         update_gradients | update_normal_vectors | update_JxW_values);
+    FEFaceValues<dim>                    ffq(context.mapping, d.fe, face_quadrature, update_values);
     std::vector<types::global_dof_index> cell_dofs(n_dofs);
-    if (d.filtered)
+    if (d.filtered || d.viscous_force)
       {
-        std::array<Vector<double>, dim> local;
-        for (auto &l : local)
-          l.reinit(n_dofs);
+        std::array<Vector<double>, dim> local, local_tau;
         for (unsigned int c = 0; c < dim; ++c)
-          d.projected[c] = 0;
+          {
+            local[c].reinit(n_dofs);
+            local_tau[c].reinit(n_dofs);
+            d.projected[c]         = 0;
+            d.stress_divergence[c] = 0;
+          }
         for (const auto &cell : fluid_dofs.active_cell_iterators())
           {
             if (!cell->is_locally_owned())
@@ -666,22 +704,53 @@ namespace vofdem
             fc.reinit(cell);
             fq.reinit(vf_cell);
             fc[velocities].get_function_values(solution, u_cell);
-            for (auto &l : local)
-              l = 0;
+            fc[velocities].get_function_gradients(solution, grad_u);
+            for (unsigned int c = 0; c < dim; ++c)
+              local[c] = local_tau[c] = 0;
+            // u~: int phi_i u; div tau: -int tau . grad phi_i (+ the boundary traction below)
             for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
-              for (unsigned int i = 0; i < n_dofs; ++i)
-                {
-                  const double phi = fq.shape_value(i, q) * fc.JxW(q);
-                  for (unsigned int c = 0; c < dim; ++c)
-                    local[c][i] += phi * u_cell[q][c];
-                }
+              {
+                const Tensor<2, dim> tau = d.mu * (grad_u[q] + transpose(grad_u[q]));
+                for (unsigned int i = 0; i < n_dofs; ++i)
+                  {
+                    const double         phi = fq.shape_value(i, q) * fc.JxW(q);
+                    const Tensor<1, dim> tg  = tau * fq.shape_grad(i, q) * fc.JxW(q);
+                    for (unsigned int c = 0; c < dim; ++c)
+                      {
+                        local[c][i] += phi * u_cell[q][c];
+                        local_tau[c][i] -= tg[c];
+                      }
+                  }
+              }
+            if (d.viscous_force && cell->at_boundary())
+              for (const auto f : cell->face_indices())
+                if (cell->face(f)->at_boundary())
+                  {
+                    ff.reinit(cell, f);
+                    ffq.reinit(vf_cell, f);
+                    std::vector<Tensor<2, dim>> gf(face_quadrature.size());
+                    ff[velocities].get_function_gradients(solution, gf);
+                    for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+                      {
+                        const Tensor<1, dim> traction =
+                          d.mu * (gf[q] + transpose(gf[q])) * ff.normal_vector(q) * ff.JxW(q);
+                        for (unsigned int i = 0; i < n_dofs; ++i)
+                          for (unsigned int c = 0; c < dim; ++c)
+                            local_tau[c][i] += ffq.shape_value(i, q) * traction[c];
+                      }
+                  }
             vf_cell->get_dof_indices(cell_dofs);
             for (unsigned int c = 0; c < dim; ++c)
-              d.constraints.distribute_local_to_global(local[c], cell_dofs, d.projected[c]);
+              {
+                d.constraints.distribute_local_to_global(local[c], cell_dofs, d.projected[c]);
+                d.constraints.distribute_local_to_global(local_tau[c],
+                                                         cell_dofs,
+                                                         d.stress_divergence[c]);
+              }
           }
-        for (unsigned int c = 0; c < dim; ++c)
+        for (unsigned int k = 0; k < 2 * dim; ++k)
           {
-            auto &v = d.projected[c];
+            auto &v = k < dim ? d.projected[k] : d.stress_divergence[k - dim];
             v.compress(VectorOperation::add);
             for (const auto i : v.locally_owned_elements())
               if (!d.constraints.is_constrained(i))
@@ -698,6 +767,8 @@ namespace vofdem
     std::vector<double>         alpha;
     d.drag_sum                = Tensor<1, dim>();
     d.exchange_sum            = Tensor<1, dim>();
+    d.pressure_force_sum      = Tensor<1, dim>();
+    d.viscous_force_sum       = Tensor<1, dim>();
     const unsigned int stride = (dim + 1) * n_dofs; // K, then K u_p by component
     unsigned int       g      = 0;                  // grain, in the order of compute()
     for (const auto &cell : fluid_dofs.active_cell_iterators())
@@ -738,29 +809,42 @@ namespace vofdem
             for (unsigned int c = 0; c < dim; ++c)
               up[c] = props[velocity + c];
             const unsigned int begin = d.grain_offset[g], end = d.grain_offset[g + 1];
-            if (d.filtered)
-              {
-                // u_f = sum over the kernel's cells and dofs of b_i u~_i
-                Tensor<1, dim> uf;
-                for (unsigned int e = begin; e < end; ++e)
-                  {
-                    const unsigned int             c = d.grain_cell[e];
-                    const double                  *b = &d.grain_weight[e * n_dofs];
-                    const types::global_dof_index *i = &d.dofs[c * n_dofs];
-                    for (unsigned int j = 0; j < n_dofs; ++j)
-                      for (unsigned int m = 0; m < dim; ++m)
+            // u_f = sum over the kernel's cells and dofs of b_i u~_i, and div tau likewise
+            Tensor<1, dim> uf, div_tau;
+            if (d.filtered || d.viscous_force)
+              for (unsigned int e = begin; e < end; ++e)
+                {
+                  const unsigned int             c = d.grain_cell[e];
+                  const double                  *b = &d.grain_weight[e * n_dofs];
+                  const types::global_dof_index *i = &d.dofs[c * n_dofs];
+                  for (unsigned int j = 0; j < n_dofs; ++j)
+                    for (unsigned int m = 0; m < dim; ++m)
+                      {
                         uf[m] += b[j] * d.projected[m](i[j]);
-                  }
-                u[k] = uf;
-              }
+                        div_tau[m] += b[j] * d.stress_divergence[m](i[j]);
+                      }
+                }
+            if (d.filtered)
+              u[k] = uf;
+            if (!d.viscous_force)
+              div_tau = 0;
             const double         eps   = std::max(alpha[k], d.alpha_min);
             const Tensor<1, dim> slip  = u[k] - up;
             const double         gamma = d.drag(eps, slip.norm(), dp, d.rho, d.mu);
-            // drag, and -V_p grad p with p = p* + rho_ref g.(x - x_ref)
-            const Tensor<1, dim> f = gamma * slip - vp * (grad_p[k] + d.rho_ref * d.gravity);
+            // drag, -V_p grad p with p = p* + rho_ref g.(x - x_ref), and V_p div tau
+            const Tensor<1, dim> f_pressure = -vp * (grad_p[k] + d.rho_ref * d.gravity);
+            const Tensor<1, dim> f_viscous  = vp * div_tau;
+            const Tensor<1, dim> f          = gamma * slip + f_pressure + f_viscous;
             d.drag_sum += gamma * slip;
+            d.pressure_force_sum += f_pressure;
+            d.viscous_force_sum += f_viscous;
+            // `updated`: the DEM adds gamma (u_f - u_p) itself in every sub-step.
             for (unsigned int c = 0; c < dim; ++c)
-              props[d.fluid_force + c] = f[c];
+              {
+                props[d.fluid_force + c]        = d.updated ? f[c] - gamma * slip[c] : f[c];
+                props[d.drag_velocity_slot + c] = u[k][c];
+              }
+            props[d.drag_coefficient_slot] = d.updated ? gamma : 0.;
             // The exchange, spread with the weights that spread the grain's volume.
             for (unsigned int e = begin; e < end; ++e)
               {
@@ -1065,11 +1149,13 @@ namespace vofdem
     statistics.add("void_fraction_clipped_volume", sums[2].value());
     if (d.fluid != nullptr)
       {
-        std::vector<ExactSum> forces(2 * dim);
+        std::vector<ExactSum> forces(4 * dim);
         for (unsigned int c = 0; c < dim; ++c)
           {
             forces[c] += d.drag_sum[c];
             forces[dim + c] += d.exchange_sum[c];
+            forces[2 * dim + c] += d.pressure_force_sum[c];
+            forces[3 * dim + c] += d.viscous_force_sum[c];
           }
         ExactSum::reduce(forces, context.mpi_communicator);
         Tensor<1, dim> drag, exchange;
@@ -1079,9 +1165,20 @@ namespace vofdem
             exchange[c] = forces[dim + c].value();
           }
         // Newton's third law: the drag on the grains and the exchange's reaction on the
-        // fluid (R_pf = K (u_f - <u_p>), at the solution the forces used) cancel up to
-        // the difference of u_f at the grains and its cell average.
+        // fluid (R_pf = K (<u_p> - u), at the solution the forces used) cancel to round-off
+        // with the filtered u_f, up to the difference of the two velocities otherwise.
         statistics.add("total_drag_force", drag.norm());
+        Tensor<1, dim> pressure_force, viscous_force;
+        for (unsigned int c = 0; c < dim; ++c)
+          {
+            pressure_force[c] = forces[2 * dim + c].value();
+            viscous_force[c]  = forces[3 * dim + c].value();
+          }
+        statistics.add("total_pressure_force", pressure_force.norm());
+        statistics.add("total_viscous_force", viscous_force.norm());
+        // V_p (-grad p + div tau) summed: the force of the fluid's stress without the drag
+        // (zero in steady parallel flow, where the two balance).
+        statistics.add("total_stress_force", (pressure_force + viscous_force).norm());
         statistics.add("momentum_balance_error",
                        drag.norm() > 0 ? (drag - exchange).norm() / drag.norm() : 0.);
       }

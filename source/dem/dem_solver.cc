@@ -634,6 +634,11 @@ namespace vofdem
     }
     if (particles.layout().has("fluid_force"))
       fluid_force = particles.layout().index("fluid_force");
+    if (particles.layout().has("drag_coefficient"))
+      {
+        drag_coefficient = particles.layout().index("drag_coefficient");
+        drag_velocity    = particles.layout().index("drag_fluid_velocity");
+      }
     needs_rebuild = true;
     rebuild();
     compute_forces();
@@ -878,6 +883,10 @@ namespace vofdem
             f_[k] = m_[k] * gravity;
             if (fluid_force != numbers::invalid_unsigned_int)
               f_[k] += slot(props, fluid_force);
+            // `Fluid forces in sub-steps = updated`: the drag at the velocity of now
+            // (gamma is 0 with `held`, whose drag is in fluid_force).
+            if (drag_coefficient != numbers::invalid_unsigned_int && props[drag_coefficient] > 0)
+              f_[k] += props[drag_coefficient] * (slot(props, drag_velocity) - v_[k]);
             t_[k] = Vector3();
           }
       }

@@ -173,7 +173,10 @@ namespace vofdem
     double                         dt_step           = 1e-5; // of the current sub-step
     unsigned int                   coupling_interval = 1;
     /** Slot of the force of the fluid (set by the coupling), or invalid. */
-    unsigned int fluid_force      = dealii::numbers::invalid_unsigned_int;
+    unsigned int fluid_force = dealii::numbers::invalid_unsigned_int;
+    /** Slots of the drag's gamma and u_f for drag updated in every sub-step, or invalid. */
+    unsigned int drag_coefficient = dealii::numbers::invalid_unsigned_int;
+    unsigned int drag_velocity    = dealii::numbers::invalid_unsigned_int;
     double       skin             = 5e-4;
     double       contact_fraction = 0.2;
     double       settle_energy    = 0; // J; 0: no settle stage
