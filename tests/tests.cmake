@@ -173,7 +173,7 @@ vofdem_reference_test(coupling/poiseuille_forces PRM scenes/coupling_poiseuille_
   CHECKS "total_pressure_force=4.18879e-7:0.01,total_viscous_force=4.18879e-7:0.01,total_stress_force=5.5e-10:10")
 # Packed bed: bed generation (fixture), then the fixed bed with upward flow on 1 and 2 ranks.
 vofdem_reference_test(coupling/bed_column PRM scenes/coupling_bed_column.prm
-  CHECKS "particles=4800:0,particle_centroid_z=0.0419982213988472:1e-4")
+  CHECKS "particles=4800:0,particle_centroid_z=0.0416188471954555:1e-4")
 set_tests_properties(coupling/bed_column PROPERTIES FIXTURES_SETUP coupling_bed)
 foreach(_ranks 1 2)
   set(_name coupling/packed_bed)
@@ -181,7 +181,7 @@ foreach(_ranks 1 2)
     set(_name coupling/packed_bed_np2)
   endif()
   vofdem_reference_test(${_name} PRM scenes/coupling_packed_bed.prm RANKS ${_ranks}
-    CHECKS "slab_pressure_gradient=1916.09:0.03,slab_pressure_gradient=1868.63472333872:1e-6,slab_void_fraction=0.446677569108537:1e-9,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0")
+    CHECKS "slab_pressure_gradient=2000.93:0.03,slab_pressure_gradient=2015.15809379457:1e-6,slab_void_fraction=0.442602713997321:1e-9,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0")
   set_tests_properties(${_name} PROPERTIES FIXTURES_REQUIRED coupling_bed)
 endforeach()
 

@@ -84,6 +84,11 @@ subsection Boundary conditions
       set Function expression = 0; 0; {u} * min(t / 0.05, 1)
     end
   end
+  subsection zmax
+    subsection Fluid velocity
+      set Function expression = 0; 0; {u} * min(t / 0.05, 1)
+    end
+  end
 end
 subsection Output
   set Directory = {args.out}/{name}

@@ -173,7 +173,8 @@ namespace vofdem
                                   output.directory,
                                   particles.get(),
                                   fluid,
-                                  phase_fraction};
+                                  phase_fraction,
+                                  void_fraction};
   }
 
 
@@ -245,8 +246,7 @@ namespace vofdem
   void
   Simulation<dim>::setup_physics(ParameterHandler &prm)
   {
-    const auto         ctx           = context();
-    VoidFraction<dim> *void_fraction = nullptr;
+    const auto ctx = context();
     if (ParticleSystem<dim>::enabled(prm))
       {
         particles = std::make_unique<ParticleSystem<dim>>(ctx);

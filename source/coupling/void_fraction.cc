@@ -21,6 +21,7 @@
 
 #include <deal.II/numerics/data_out.h>
 
+#include <vofdem/adaptivity/refinement_indicator.h>
 #include <vofdem/core/exact_sum.h>
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/parameters.h>
@@ -1193,6 +1194,54 @@ namespace vofdem
     data_out.add_data_vector(data->dof_handler, data->fluid_fraction, "void_fraction");
   }
 
+  template <int dim>
+  void
+  VoidFraction<dim>::indicator(Vector<float> &values) const
+  {
+    const auto         &d = *data;
+    std::vector<double> alpha(d.fe.n_dofs_per_cell());
+    for (const auto &cell : d.dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          cell->get_dof_values(d.fluid_fraction, alpha.begin(), alpha.end());
+          values[cell->active_cell_index()] = *std::max_element(alpha.begin(), alpha.end()) -
+                                              *std::min_element(alpha.begin(), alpha.end());
+        }
+  }
+
+
+
+  /** `Indicators = void fraction`: refines the bed surface, see VoidFraction::indicator(). */
+  template <int dim>
+  class VoidFractionIndicator : public RefinementIndicator<dim>
+  {
+  public:
+    static void
+    declare_parameters(ParameterHandler &)
+    {}
+
+    void
+    check(const SimulationContext<dim> &context) const override
+    {
+      check_input(context.void_fraction != nullptr,
+                  "The `void fraction` indicator in `subsection Adaptivity` needs "
+                  "`Enabled = true` in `subsection Coupling`.");
+    }
+
+    void
+    compute(const SimulationContext<dim> &context, Vector<float> &values) const override
+    {
+      context.void_fraction->indicator(values);
+    }
+  };
+
   template class VoidFraction<2>;
   template class VoidFraction<3>;
 } // namespace vofdem
+
+VOFDEM_REGISTER_MODEL(vofdem::RefinementIndicator,
+                      vofdem::VoidFractionIndicator,
+                      "void fraction",
+                      "The range of the coupling's void fraction over the cell: refines the "
+                      "surface of a bed and the edge of a fluidised one, coarsens inside a "
+                      "packed bed and in clear fluid.")

@@ -36,6 +36,8 @@ namespace vofdem
   class FluidSolver;
   template <int dim>
   class PhaseFraction;
+  template <int dim>
+  class VoidFraction;
 
   /** What a physics may use of the simulation that owns it. */
   template <int dim>
@@ -55,6 +57,8 @@ namespace vofdem
     FluidSolver<dim> *fluid = nullptr;
     /** The water phase fraction (VOF), or nullptr if the scene has none. */
     PhaseFraction<dim> *phase_fraction = nullptr;
+    /** The coupling's void fraction, or nullptr if the scene has none. */
+    VoidFraction<dim> *void_fraction = nullptr;
   };
 
   /**

@@ -98,6 +98,7 @@ namespace vofdem
     std::unique_ptr<ParticleSystem<dim>>       particles;
     FluidSolver<dim>                          *fluid          = nullptr;
     PhaseFraction<dim>                        *phase_fraction = nullptr;
+    VoidFraction<dim>                         *void_fraction  = nullptr;
     std::vector<std::unique_ptr<Physics<dim>>> owned_physics;
     /** Every physics in lifecycle order, the particles first. */
     std::vector<Physics<dim> *> physics;

@@ -9,7 +9,9 @@
 namespace dealii
 {
   class ParameterHandler;
-}
+  template <typename Number>
+  class Vector;
+} // namespace dealii
 
 namespace vofdem
 {
@@ -79,6 +81,14 @@ namespace vofdem
      */
     void
     attach_fluid(FluidSolver<dim> &fluid);
+
+    /**
+     * The `void fraction` refinement indicator: per locally owned cell, the range
+     * max - min of alpha_f over its vertices (large at the surface of a bed or the edge of
+     * a fluidised one, zero inside a packed bed and in clear fluid).
+     */
+    void
+    indicator(dealii::Vector<float> &values) const;
 
   private:
     void
