@@ -184,6 +184,9 @@ foreach(_ranks 1 2)
     CHECKS "slab_pressure_gradient=2000.93:0.03,slab_pressure_gradient=2015.15809379457:1e-6,slab_void_fraction=0.442602713997321:1e-9,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0")
   set_tests_properties(${_name} PROPERTIES FIXTURES_REQUIRED coupling_bed)
 endforeach()
+vofdem_reference_test(coupling/packed_bed_adaptive PRM scenes/coupling_packed_bed_adaptive.prm
+  CHECKS "cells=132:0,slab_pressure_gradient=1988.39:0.03,slab_void_fraction=0.443192495658155:1e-9,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0")
+set_tests_properties(coupling/packed_bed_adaptive PROPERTIES FIXTURES_REQUIRED coupling_bed)
 
 # DEM materials: per-pair restitution with the walls and between grains
 vofdem_reference_test(dem/two_materials_wall PRM scenes/dem_two_materials_wall.prm

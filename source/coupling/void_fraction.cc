@@ -540,9 +540,11 @@ namespace vofdem
   void
   VoidFraction<dim>::finish_mesh_change()
   {
+    // The fluid's solution is transferred after this physics (it comes later in the list):
+    // the forces and the exchange wait for the next step, which computes them before the
+    // fluid solves; the grains keep their fluid force until then.
     setup_dofs();
     compute();
-    compute_forces();
   }
 
 
@@ -551,9 +553,10 @@ namespace vofdem
   void
   VoidFraction<dim>::deserialize()
   {
+    // As after a mesh change: the grains' fluid forces come with their checkpointed
+    // properties, the exchange is computed again in the next step before the fluid solves.
     setup_dofs();
     compute();
-    compute_forces();
   }
 
 
