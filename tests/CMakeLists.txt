@@ -102,13 +102,17 @@ endfunction()
 
 # Unbroken run = run stopped after SPLIT_STEP steps and resumed, bit for bit (wall time aside).
 function(vofdem_restart_test NAME)
-  cmake_parse_arguments(T "" "PRM;RANKS;SPLIT_STEP;LABEL" "" ${ARGN})
+  cmake_parse_arguments(T "" "PRM;RANKS;SPLIT_STEP;LABEL;TOLERANCES" "" ${ARGN})
   _vofdem_default(T_LABEL quick)
   _vofdem_prm(_prm ${T_PRM})
+  set(_tol)
+  if(T_TOLERANCES)
+    set(_tol "--restart-tolerances=${T_TOLERANCES}")
+  endif()
   add_test(NAME ${NAME}
     COMMAND ${Python3_EXECUTABLE} ${VOFDEM_TEST_DRIVER} restart --vofdem $<TARGET_FILE:vofdem>
       --prm ${_prm} --workdir ${CMAKE_CURRENT_BINARY_DIR}/work/${NAME} --ranks ${T_RANKS}
-      --split-step ${T_SPLIT_STEP})
+      --split-step ${T_SPLIT_STEP} ${_tol})
   _vofdem_labels(${NAME} ${T_RANKS} ${T_LABEL})
 endfunction()
 

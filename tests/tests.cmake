@@ -166,6 +166,12 @@ vofdem_reference_test(coupling/settling_sphere_np2 PRM scenes/coupling_settling.
   CHECKS "mean_particle_velocity_z=-0.18492:0.03,particles=1:0,momentum_balance_error<=1e-12")
 vofdem_reference_test(coupling/settling_sphere_updated PRM scenes/coupling_settling_updated.prm
   CHECKS "mean_particle_velocity_z=-0.18492:0.03,particles=1:0,momentum_balance_error<=1e-12")
+vofdem_restart_test(coupling/settling_restart_np1 PRM scenes/coupling_settling_restart.prm RANKS 1 SPLIT_STEP 30)
+# On 2 ranks the parallel direct solve of the fluid is not reproducible to the last bit (as
+# for vof/dam_break): the restarted run must agree to 1e-7 relative (measured: 2.6e-8 at most,
+# in quantities of 1e-17).
+vofdem_restart_test(coupling/settling_restart_np2 PRM scenes/coupling_settling_restart.prm RANKS 2 SPLIT_STEP 30
+  TOLERANCES "-a 1e-12 -r 1e-7")
 # Pressure-gradient and viscous forces on fixed grains in Poiseuille flow (last row: each within
 # 1 % of 4 V_p 2 mu U / h^2; their sum, the stress force, below 6e-9 N = 1.4 % of either, which
 # fails if either has the wrong sign).

@@ -34,6 +34,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iomanip>
 #include <set>
 #include <sstream>
 
@@ -74,6 +75,8 @@ namespace vofdem
     double              bed_floor = 0, cross_section = 0;
     bool                bed_floor_given = false;
     std::vector<double> slab; // `Measurement slab`: z1, z2 or empty
+    /** d_max and the filter length of the run's start, from a checkpoint (-1: none). */
+    double restored_d_max = -1, restored_filter_length = -1;
     /** Unit vector against gravity (the DEM's), for the bed statistics. */
     Tensor<1, dim>                             up;
     std::shared_ptr<CoefficientSource<dim>>    coefficients;
@@ -460,6 +463,17 @@ namespace vofdem
   void
   VoidFraction<dim>::set_initial_conditions()
   {
+    prepare();
+    compute();
+    compute_forces();
+  }
+
+
+
+  template <int dim>
+  void
+  VoidFraction<dim>::prepare()
+  {
     auto &d = *data;
     // The unresolved assumption and the kernel's reach, before any work.
     d.d_max = 0;
@@ -467,6 +481,12 @@ namespace vofdem
       d.d_max = std::max(d.d_max, particle.get_properties()[context.particles->diameter_slot()]);
     d.d_max = std::max(Utilities::MPI::max(d.d_max, context.mpi_communicator),
                        context.particles->pouring() ? context.particles->largest_diameter() : 0.);
+    if (d.restored_d_max >= 0)
+      {
+        // On resume: those of the run's start (grains may have left since).
+        d.d_max         = d.restored_d_max;
+        d.filter_length = d.restored_filter_length;
+      }
     if (d.filter_length == 0)
       d.filter_length = 2.5 * d.d_max;
     // The smallest cell now, and the smallest that adaptivity may make.
@@ -520,8 +540,6 @@ namespace vofdem
         d.bed_floor = lo;
       d.cross_section = volume / (hi - lo);
     }
-    compute();
-    compute_forces();
   }
 
 
@@ -550,12 +568,37 @@ namespace vofdem
 
 
   template <int dim>
+  std::string
+  VoidFraction<dim>::save_state() const
+  {
+    std::ostringstream out;
+    out << std::setprecision(17) << data->d_max << ' ' << data->filter_length;
+    return out.str();
+  }
+
+
+
+  template <int dim>
+  void
+  VoidFraction<dim>::load_state(const std::string &state)
+  {
+    std::istringstream in(state);
+    in >> data->restored_d_max >> data->restored_filter_length;
+    AssertThrow(!in.fail(),
+                ExcMessage("The checkpoint has no state of `subsection Coupling` (it was written "
+                           "by an older vofdem): start the run again."));
+  }
+
+
+
+  template <int dim>
   void
   VoidFraction<dim>::deserialize()
   {
     // As after a mesh change: the grains' fluid forces come with their checkpointed
     // properties, the exchange is computed again in the next step before the fluid solves.
     setup_dofs();
+    prepare();
     compute();
   }
 

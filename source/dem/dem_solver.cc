@@ -632,13 +632,7 @@ namespace vofdem
                     "/ subsection Insertion`), but `Young's modulus` in `" +
                     where + "` lists " + std::to_string(n_materials) + " material(s).");
     }
-    if (particles.layout().has("fluid_force"))
-      fluid_force = particles.layout().index("fluid_force");
-    if (particles.layout().has("drag_coefficient"))
-      {
-        drag_coefficient = particles.layout().index("drag_coefficient");
-        drag_velocity    = particles.layout().index("drag_fluid_velocity");
-      }
+    find_coupling_slots();
     needs_rebuild = true;
     rebuild();
     compute_forces();
@@ -1243,8 +1237,26 @@ namespace vofdem
 
   template <int dim>
   void
+  DEMSolver<dim>::find_coupling_slots()
+  {
+    // The slots the coupling added after the DEM was made: its force on the grains, and
+    // the drag's gamma and u_f for `Fluid forces in sub-steps = updated`.
+    if (particles.layout().has("fluid_force"))
+      fluid_force = particles.layout().index("fluid_force");
+    if (particles.layout().has("drag_coefficient"))
+      {
+        drag_coefficient = particles.layout().index("drag_coefficient");
+        drag_velocity    = particles.layout().index("drag_fluid_velocity");
+      }
+  }
+
+
+
+  template <int dim>
+  void
   DEMSolver<dim>::deserialize()
   {
+    find_coupling_slots(); // (set_initial_conditions() does not run on resume)
     // The lists as they were after the checkpoint's own rebuild (which the
     // count already holds).
     pairs.clear();

@@ -104,6 +104,8 @@ def main():
     p.add_argument("--ignore", default="wall_time")
     p.add_argument("--tolerances", default="-r 1e-8 -a 1e-12")
     p.add_argument("--split-step", type=int, default=0)
+    p.add_argument("--restart-tolerances", default="",
+                   help="restart: numdiff tolerances to accept instead of bit-identical rows")
     p.add_argument("--every", type=int, default=1)
     p.add_argument("--exit-code", type=int, default=1)
     p.add_argument("--message", action="append", default=[])
@@ -169,6 +171,10 @@ def main():
         with open(tables[0]) as a, open(tables[1]) as b:
             ta, tb = a.read(), b.read()
         if ta != tb:
+            if args.restart_tolerances and numdiff(tables[0], tables[1], args.restart_tolerances):
+                print("restart after step %d: %d rows equal within %s (not bit-identical)"
+                      % (args.split_step, ta.count("\n") - 1, args.restart_tolerances))
+                return
             numdiff(tables[0], tables[1], "-r 0 -a 0")
             sys.exit("restarted run differs from the unbroken run")
         print("restart after step %d: %d rows identical" % (args.split_step, ta.count("\n") - 1))

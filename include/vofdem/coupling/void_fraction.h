@@ -67,6 +67,12 @@ namespace vofdem
     void
     deserialize() override;
 
+    std::string
+    save_state() const override;
+
+    void
+    load_state(const std::string &state) override;
+
     void
     add_statistics(Statistics &statistics) override;
 
@@ -91,6 +97,11 @@ namespace vofdem
     indicator(dealii::Vector<float> &values) const;
 
   private:
+    /** The largest grain, the filter length, the unresolved checks and the bed's geometry
+        (at the start and on resume). */
+    void
+    prepare();
+
     void
     compute();
 

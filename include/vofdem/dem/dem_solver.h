@@ -142,6 +142,10 @@ namespace vofdem
     void
     find_walls();
 
+    /** The slots of the coupling's force and drag, if it added them. */
+    void
+    find_coupling_slots();
+
     /** Sort, exchange ghosts, rebuild the bins and the pair list, carry the histories. */
     void
     rebuild();
