@@ -172,6 +172,8 @@ vofdem_restart_test(coupling/settling_restart_np1 PRM scenes/coupling_settling_r
 # in quantities of 1e-17).
 vofdem_restart_test(coupling/settling_restart_np2 PRM scenes/coupling_settling_restart.prm RANKS 2 SPLIT_STEP 30
   TOLERANCES "-a 1e-12 -r 1e-7")
+vofdem_reference_test(coupling/virtual_mass PRM scenes/coupling_virtual_mass.prm
+  CHECKS "mean_particle_velocity_z=-0.00491235872154980:1e-6")
 # Pressure-gradient and viscous forces on fixed grains in Poiseuille flow (last row: each within
 # 1 % of 4 V_p 2 mu U / h^2; their sum, the stress force, below 6e-9 N = 1.4 % of either, which
 # fails if either has the wrong sign).

@@ -93,7 +93,11 @@ namespace vofdem
     /** div tau of the fluid, reconstructed on the Q1 field (weak form, lumped mass), by
         component, for the viscous force V_p div tau on the grains. */
     std::array<LinearAlgebra::distributed::Vector<double>, dim> stress_divergence;
-    bool           viscous_force = true, updated = false;
+    bool   viscous_force = true, updated = false;
+    double virtual_mass = 0;
+    /** The DEM's total force slot, if it has one. */
+    unsigned int   dem_force       = numbers::invalid_unsigned_int;
+    unsigned int   added_mass_slot = 0, previous_velocity_slot = 0;
     unsigned int   drag_coefficient_slot = 0, drag_velocity_slot = 0;
     Tensor<1, dim> pressure_force_sum, viscous_force_sum;
     /** Per locally owned grain (in the order of the cells and of particles_in_cell): its
@@ -175,6 +179,14 @@ namespace vofdem
                       "Add V_p div tau to the force on each grain (seed Table 1), with div "
                       "tau reconstructed on the Q1 field (weak form, lumped mass) and "
                       "filtered with the grain's kernel.");
+    prm.declare_entry("Virtual mass coefficient",
+                      "0",
+                      Patterns::Double(0.),
+                      "C of the virtual (added) mass force C rho V_p (Du_f/Dt - du_p/dt): "
+                      "0.5 for a sphere (20 % of a glass grain's mass in water); 0 leaves it "
+                      "out, as the seed does. The DEM takes m + C rho V_p as the grain's "
+                      "inertia and C rho V_p du_f/dt (along the grain's path, from two "
+                      "coupling updates) as a force.");
     prm.declare_entry("Fluid forces in sub-steps",
                       "held",
                       Patterns::Selection("held|updated"),
@@ -224,6 +236,10 @@ namespace vofdem
     // For `Fluid forces in sub-steps = updated`: the drag's gamma and u_f of the last update.
     data->drag_coefficient_slot = context.particles->layout().add("drag_coefficient", 1, false);
     data->drag_velocity_slot = context.particles->layout().add("drag_fluid_velocity", dim, false);
+    // The virtual mass C rho V_p, and u_f and the time of the last update (for du_f/dt).
+    data->added_mass_slot = context.particles->layout().add("added_mass", 1, false);
+    data->previous_velocity_slot =
+      context.particles->layout().add("previous_fluid_velocity", dim + 1, false);
   }
 
 
@@ -248,6 +264,7 @@ namespace vofdem
     data->two_way       = prm.get_bool("Two-way");
     data->filtered      = prm.get("Fluid velocity at grains") == "filtered";
     data->viscous_force = prm.get_bool("Viscous force");
+    data->virtual_mass  = prm.get_double("Virtual mass coefficient");
     data->updated       = prm.get("Fluid forces in sub-steps") == "updated";
     {
       const std::string text  = prm.get("Measurement slab");
@@ -475,6 +492,8 @@ namespace vofdem
   VoidFraction<dim>::prepare()
   {
     auto &d = *data;
+    if (context.particles->layout().has("force"))
+      d.dem_force = context.particles->layout().index("force");
     // The unresolved assumption and the kernel's reach, before any work.
     d.d_max = 0;
     for (const auto &particle : context.particles->handler())
@@ -881,15 +900,42 @@ namespace vofdem
             // drag, -V_p grad p with p = p* + rho_ref g.(x - x_ref), and V_p div tau
             const Tensor<1, dim> f_pressure = -vp * (grad_p[k] + d.rho_ref * d.gravity);
             const Tensor<1, dim> f_viscous  = vp * div_tau;
-            const Tensor<1, dim> f          = gamma * slip + f_pressure + f_viscous;
+            // Virtual mass: the force C rho V_p du_f/dt along the grain's path (the -du_p/dt
+            // part is the DEM's added inertia); nothing in the first update of a grain.
+            Tensor<1, dim> f_added;
+            if (d.virtual_mass > 0)
+              {
+                const double m_added  = d.virtual_mass * d.rho * vp;
+                const double t_before = props[d.previous_velocity_slot + dim];
+                if (t_before > 0 && context.time.time > t_before)
+                  for (unsigned int c = 0; c < dim; ++c)
+                    f_added[c] = m_added * (u[k][c] - props[d.previous_velocity_slot + c]) /
+                                 (context.time.time - t_before);
+                props[d.added_mass_slot] = m_added;
+                if (context.time.time != t_before)
+                  {
+                    for (unsigned int c = 0; c < dim; ++c)
+                      props[d.previous_velocity_slot + c] = u[k][c];
+                    props[d.previous_velocity_slot + dim] =
+                      std::max(context.time.time, 1e-300); // > 0 marks "set"
+                  }
+              }
+            const Tensor<1, dim> f = gamma * slip + f_pressure + f_viscous + f_added;
             d.drag_sum += gamma * slip;
             d.pressure_force_sum += f_pressure;
             d.viscous_force_sum += f_viscous;
-            // `updated`: the DEM adds gamma (u_f - u_p) itself in every sub-step.
+            // `updated`: the DEM adds gamma (u_f - u_p) itself in every sub-step. The DEM's
+            // total force, with which its next sub-step starts (the first half kick of
+            // velocity Verlet), takes the new fluid force in place of the old one.
             for (unsigned int c = 0; c < dim; ++c)
               {
+                const double old_total =
+                  props[d.fluid_force + c] +
+                  props[d.drag_coefficient_slot] * (props[d.drag_velocity_slot + c] - up[c]);
                 props[d.fluid_force + c]        = d.updated ? f[c] - gamma * slip[c] : f[c];
                 props[d.drag_velocity_slot + c] = u[k][c];
+                if (d.dem_force != numbers::invalid_unsigned_int)
+                  props[d.dem_force + c] += f[c] - old_total;
               }
             props[d.drag_coefficient_slot] = d.updated ? gamma : 0.;
             // The exchange, spread with the weights that spread the grain's volume.

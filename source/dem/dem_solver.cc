@@ -1047,9 +1047,12 @@ namespace vofdem
       const double d = props[diameter];
       const double m = rho * M_PI * d * d * d / 6;
       const double I = 0.1 * m * d * d;
+      // with the coupling's virtual mass, the fluid carried along adds to the inertia
+      const double m_translation =
+        added_mass != numbers::invalid_unsigned_int ? m + props[added_mass] : m;
       for (unsigned int c = 0; c < 3; ++c)
         {
-          props[velocity + c] += 0.5 * dt / m * props[force + c];
+          props[velocity + c] += 0.5 * dt / m_translation * props[force + c];
           props[omega + c] += 0.5 * dt / I * props[torque + c];
         }
     };
@@ -1248,6 +1251,8 @@ namespace vofdem
         drag_coefficient = particles.layout().index("drag_coefficient");
         drag_velocity    = particles.layout().index("drag_fluid_velocity");
       }
+    if (particles.layout().has("added_mass"))
+      added_mass = particles.layout().index("added_mass");
   }
 
 

@@ -181,6 +181,8 @@ namespace vofdem
     /** Slots of the drag's gamma and u_f for drag updated in every sub-step, or invalid. */
     unsigned int drag_coefficient = dealii::numbers::invalid_unsigned_int;
     unsigned int drag_velocity    = dealii::numbers::invalid_unsigned_int;
+    /** Slot of the coupling's virtual mass C rho V_p (kg), or invalid. */
+    unsigned int added_mass       = dealii::numbers::invalid_unsigned_int;
     double       skin             = 5e-4;
     double       contact_fraction = 0.2;
     double       settle_energy    = 0; // J; 0: no settle stage
