@@ -107,13 +107,21 @@ def main():
     for m in levels:
         print(f"| {1e3*m['U']:.0f} | {m['pressure_drop']:.2f} | {m['pressure_drop']/weight:.4f} | {m['normalised']:.4f} "
               f"| {m['slab_void_fraction']:.4f} | {m['bed_height']:.4f} | {m['bed_void_fraction']:.4f} |")
-    fluid = [m for m in levels if m["pressure_drop"] / weight > 0.97]
-    packed = [m for m in levels if m["pressure_drop"] / weight < 0.9]
+    # Fluidised: the bed has expanded by more than 3 mm over its lowest height; packed: by
+    # less than 0.5 mm (the levels in between are partly fluidised).
+    lowest = min(m["bed_height"] for m in levels)
+    fluid = [m for m in levels if m["bed_height"] > lowest + 3e-3]
+    packed = [m for m in levels if m["bed_height"] < lowest + 0.5e-3]
     if fluid:
         plateau = sum(m["pressure_drop"] for m in fluid) / len(fluid)
         worst = max(abs(m["pressure_drop"] / weight - 1) for m in fluid)
-        print(f"\nplateau (levels with dP > 0.97 W/A, {len(fluid)} of them): {plateau:.2f} Pa = "
-              f"{100*(plateau/weight-1):+.2f} % of W/A; worst level {100*worst:.2f} % (target 3 %)")
+        slab_worst = max(abs(m["normalised"] - 1) for m in fluid)
+        listed = ", ".join("%.0f" % (1e3 * m["U"]) for m in fluid)
+        print(f"\nfluidised levels (bed expanded by > 3 mm): {listed} mm/s")
+        print(f"whole bed: plateau {plateau:.2f} Pa = {100*(plateau/weight-1):+.2f} % of W/A; worst level "
+              f"{100*worst:.2f} % (target 3 %)")
+        print(f"slab: -dp/dz against (1 - eps) drho g: worst level {100*slab_worst:.2f} %")
+    eps_mf = None
     if len(packed) >= 2 and fluid:
         # whole bed
         aa, bb = fit_through_origin([m["U"] for m in packed], [m["pressure_drop"] for m in packed])
@@ -125,7 +133,8 @@ def main():
         umf_slab = crossing(a2, b2, (1 - eps_mf) * (RHO_P - RHO) * G)
         law = drag_law_umf(eps_mf)
         law_bed = drag_law_umf(eps_mf_bed)
-        print(f"\npacked levels: {', '.join(f'{1e3*m['U']:.0f}' for m in packed)} mm/s")
+        listed = ", ".join("%.0f" % (1e3 * m["U"]) for m in packed)
+        print(f"\npacked levels: {listed} mm/s")
         print(f"slab:  eps_mf = {eps_mf:.4f}, U_mf = {1e3*umf_slab:.2f} mm/s; Koch-Hill's own U_mf at eps_mf "
               f"{1e3*law:.2f} mm/s ({100*(umf_slab/law-1):+.2f} %, target 5 %); Wen & Yu 21.7 mm/s "
               f"({100*(umf_slab/0.0217-1):+.1f} %)")
@@ -154,7 +163,7 @@ def main():
         ax[0].set_ylabel(r"$\Delta p$ inlet - outlet (Pa)")
         ax[0].legend(fontsize=8)
         ax[1].plot(us, [m["normalised"] for m in levels], "o-", label="vofdem, slab inside the bed")
-        if len(packed) >= 2:
+        if eps_mf is not None:
             import numpy as np
             uu = np.linspace(1, 50, 100) * 1e-3
             ax[1].plot(1e3 * uu, [drag_law_gradient(eps_mf, u) / ((1 - eps_mf) * (RHO_P - RHO) * G) for u in uu],
