@@ -991,11 +991,15 @@ namespace vofdem
         v.update_ghost_values();
       }
 
-    // What the fluid feels at the same solution, int K (u_f - <u_p>) dV, through the
-    // coefficients the fluid's assembly reads (CouplingCoefficients::fill).
-    if (d.coefficients != nullptr && d.two_way)
+    // What the fluid feels at the same solution, int K (u_f - <u_p>) dV, from the Q1 fields
+    // K and K u_p that CouplingCoefficients::fill() hands to the fluid's assembly, here at
+    // the same quadrature points (without fill()'s point inversion: this runs every step).
+    if (d.two_way)
       {
-        std::vector<double> k_dofs(n_dofs);
+        std::vector<double>                  k_dofs(n_dofs), k_q(cell_quadrature.size());
+        std::array<std::vector<double>, dim> ku_q;
+        for (auto &v : ku_q)
+          v.resize(cell_quadrature.size());
         for (const auto &cell : fluid_dofs.active_cell_iterators())
           if (cell->is_locally_owned())
             {
@@ -1007,13 +1011,14 @@ namespace vofdem
               if (*std::max_element(k_dofs.begin(), k_dofs.end()) <= 0)
                 continue;
               fc.reinit(cell);
+              fq.reinit(vf_cell);
               fc[velocities].get_function_values(solution, u_cell);
-              FluidCoefficients<dim> kc;
-              kc.resize(cell_quadrature.size());
-              d.coefficients->fill(cell->active_cell_index(), fc.get_quadrature_points(), kc);
+              fq.get_function_values(d.exchange, k_q);
+              for (unsigned int m = 0; m < dim; ++m)
+                fq.get_function_values(d.exchange_velocity[m], ku_q[m]);
               for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
-                d.exchange_sum +=
-                  kc.exchange_coefficient[q] * (u_cell[q] - kc.particle_velocity[q]) * fc.JxW(q);
+                for (unsigned int m = 0; m < dim; ++m)
+                  d.exchange_sum[m] += (k_q[q] * u_cell[q][m] - ku_q[m][q]) * fc.JxW(q);
             }
       }
   }
