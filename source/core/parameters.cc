@@ -216,8 +216,45 @@ namespace vofdem
   std::vector<double>
   get_double_list(ParameterHandler &prm, const std::string &entry)
   {
+    return parse_double_list(prm.get(entry), entry);
+  }
+
+
+
+  std::vector<std::pair<dealii::Point<3>, dealii::Tensor<1, 3>>>
+  get_planes(ParameterHandler &prm, const std::string &entry, const std::string &where)
+  {
+    std::vector<std::pair<dealii::Point<3>, dealii::Tensor<1, 3>>> planes;
+    for (const auto &text : split_and_trim(prm.get(entry), ';'))
+      {
+        const std::string form = "`" + entry + "` in `" + where + "`: '" + text +
+                                 "' is not 'x, y, z : nx, ny, nz' (a point and a normal).";
+        const auto parts = split_and_trim(text, ':');
+        check_input(parts.size() == 2, form);
+        const auto point  = parse_double_list(parts[0], entry),
+                   normal = parse_double_list(parts[1], entry);
+        check_input(point.size() == 3 && normal.size() == 3, form);
+        dealii::Point<3>     x;
+        dealii::Tensor<1, 3> n;
+        for (unsigned int d = 0; d < 3; ++d)
+          {
+            x[d] = point[d];
+            n[d] = normal[d];
+          }
+        check_input(n.norm() > 0,
+                    "`" + entry + "` in `" + where + "`: the normal of '" + text + "' is zero.");
+        planes.emplace_back(x, n / n.norm());
+      }
+    return planes;
+  }
+
+
+
+  std::vector<double>
+  parse_double_list(const std::string &text, const std::string &entry)
+  {
     std::vector<double> result;
-    for (const auto &item : split_and_trim(prm.get(entry), ','))
+    for (const auto &item : split_and_trim(text, ','))
       {
         std::size_t used = 0;
         double      value;

@@ -56,6 +56,20 @@ namespace vofdem
         , cache(context.triangulation, context.mapping)
     {}
 
+    /** The end of a lumped projection onto the Q1 field: sum the assembled integrals over
+        the ranks, divide by the lumped mass, fill the hanging nodes and the ghosts. */
+    void
+    finish_projection(LinearAlgebra::distributed::Vector<double> &v) const
+    {
+      v.compress(VectorOperation::add);
+      for (const auto i : v.locally_owned_elements())
+        if (!constraints.is_constrained(i))
+          v[i] /= lumped_mass[i];
+      v.update_ghost_values();
+      constraints.distribute(v);
+      v.update_ghost_values();
+    }
+
     FE_Q<dim>                                  fe;
     DoFHandler<dim>                            dof_handler;
     GridTools::Cache<dim>                      cache;
@@ -79,7 +93,6 @@ namespace vofdem
     double restored_d_max = -1, restored_filter_length = -1;
     /** Unit vector against gravity (the DEM's), for the bed statistics. */
     Tensor<1, dim>                             up;
-    std::shared_ptr<CoefficientSource<dim>>    coefficients;
     double                                     rho = 1000, mu = 1e-3, rho_ref = 0;
     Tensor<1, dim>                             gravity;
     unsigned int                               fluid_force = 0;
@@ -266,25 +279,11 @@ namespace vofdem
     data->viscous_force = prm.get_bool("Viscous force");
     data->virtual_mass  = prm.get_double("Virtual mass coefficient");
     data->updated       = prm.get("Fluid forces in sub-steps") == "updated";
-    {
-      const std::string text  = prm.get("Measurement slab");
-      const auto        parts = split_and_trim(text, ',');
-      data->slab.clear();
-      if (text.find_first_not_of(" \t") != std::string::npos)
-        {
-          for (const auto &part : parts)
-            {
-              char *end = nullptr;
-              data->slab.push_back(std::strtod(part.c_str(), &end));
-              check_input(!part.empty() && *end == '\0',
-                          "`Measurement slab` in `" + where + "`: '" + part +
-                            "' is not a number; give two heights 'z1, z2'.");
-            }
-          check_input(data->slab.size() == 2 && data->slab[0] < data->slab[1],
-                      "`Measurement slab` in `" + where +
-                        "` needs two heights 'z1, z2' with z1 < z2 (it is '" + text + "').");
-        }
-    }
+    data->slab          = get_double_list(prm, "Measurement slab");
+    check_input(data->slab.empty() || (data->slab.size() == 2 && data->slab[0] < data->slab[1]),
+                "`Measurement slab` in `" + where +
+                  "` needs two heights 'z1, z2' with z1 < z2 (it is '" +
+                  prm.get("Measurement slab") + "').");
     {
       const std::string bottom = prm.get("Bed bottom");
       if (bottom != "auto")
@@ -344,20 +343,14 @@ namespace vofdem
       const Point<3> g = get_point<3>(prm, "Gravity", "subsection DEM");
       // The DEM's `Planes` (checked by the DEM): the kernels stop at them too.
       data->planes.clear();
-      for (const auto &text : split_and_trim(prm.get("Planes"), ';'))
+      for (const auto &[x, n] : get_planes(prm, "Planes", "subsection DEM"))
         {
-          const auto parts = split_and_trim(text, ':');
-          if (parts.size() != 2)
-            continue;
-          const auto x0 = split_and_trim(parts[0], ','), n = split_and_trim(parts[1], ',');
-          if (x0.size() != 3 || n.size() != 3)
-            continue;
           Point<dim>     point;
           Tensor<1, dim> normal;
           for (unsigned int c = 0; c < dim; ++c)
             {
-              point[c]  = std::strtod(x0[c].c_str(), nullptr);
-              normal[c] = std::strtod(n[c].c_str(), nullptr);
+              point[c]  = x[c];
+              normal[c] = n[c];
             }
           data->planes.emplace_back(point, normal);
         }
@@ -705,9 +698,8 @@ namespace vofdem
   void
   VoidFraction<dim>::attach_fluid(FluidSolver<dim> &fluid)
   {
-    data->fluid        = &fluid;
-    data->coefficients = std::make_shared<CouplingCoefficients<dim, Data>>(context, *data);
-    fluid.add_coefficient_source(data->coefficients);
+    data->fluid = &fluid;
+    fluid.add_coefficient_source(std::make_shared<CouplingCoefficients<dim, Data>>(context, *data));
   }
 
 
@@ -743,6 +735,7 @@ namespace vofdem
     std::vector<Tensor<1, dim>>          u_cell(cell_quadrature.size());
     std::vector<Tensor<2, dim>>          grad_u(cell_quadrature.size());
     const QGauss<dim - 1>                face_quadrature(fe.degree + 1);
+    std::vector<Tensor<2, dim>>          grad_u_face(face_quadrature.size());
     FEFaceValues<dim>                    ff(context.mapping,
                          fe,
                          face_quadrature,
@@ -794,12 +787,12 @@ namespace vofdem
                   {
                     ff.reinit(cell, f);
                     ffq.reinit(vf_cell, f);
-                    std::vector<Tensor<2, dim>> gf(face_quadrature.size());
-                    ff[velocities].get_function_gradients(solution, gf);
+                    ff[velocities].get_function_gradients(solution, grad_u_face);
                     for (unsigned int q = 0; q < face_quadrature.size(); ++q)
                       {
                         const Tensor<1, dim> traction =
-                          d.mu * (gf[q] + transpose(gf[q])) * ff.normal_vector(q) * ff.JxW(q);
+                          d.mu * (grad_u_face[q] + transpose(grad_u_face[q])) *
+                          ff.normal_vector(q) * ff.JxW(q);
                         for (unsigned int i = 0; i < n_dofs; ++i)
                           for (unsigned int c = 0; c < dim; ++c)
                             local_tau[c][i] += ffq.shape_value(i, q) * traction[c];
@@ -814,16 +807,10 @@ namespace vofdem
                                                          d.stress_divergence[c]);
               }
           }
-        for (unsigned int k = 0; k < 2 * dim; ++k)
+        for (unsigned int c = 0; c < dim; ++c)
           {
-            auto &v = k < dim ? d.projected[k] : d.stress_divergence[k - dim];
-            v.compress(VectorOperation::add);
-            for (const auto i : v.locally_owned_elements())
-              if (!d.constraints.is_constrained(i))
-                v[i] /= d.lumped_mass[i];
-            v.update_ghost_values();
-            d.constraints.distribute(v);
-            v.update_ghost_values();
+            d.finish_projection(d.projected[c]);
+            d.finish_projection(d.stress_divergence[c]);
           }
       }
 
@@ -979,17 +966,9 @@ namespace vofdem
                                                               d.exchange_velocity[m - 1]);
           }
       }
-    for (unsigned int m = 0; m <= dim; ++m)
-      {
-        auto &v = m == 0 ? d.exchange : d.exchange_velocity[m - 1];
-        v.compress(VectorOperation::add);
-        for (const auto i : v.locally_owned_elements())
-          if (!d.constraints.is_constrained(i))
-            v[i] /= d.lumped_mass[i];
-        v.update_ghost_values();
-        d.constraints.distribute(v);
-        v.update_ghost_values();
-      }
+    d.finish_projection(d.exchange);
+    for (unsigned int m = 0; m < dim; ++m)
+      d.finish_projection(d.exchange_velocity[m]);
 
     // What the fluid feels at the same solution, int K (u_f - <u_p>) dV, from the Q1 fields
     // K and K u_p that CouplingCoefficients::fill() hands to the fluid's assembly, here at
@@ -1137,18 +1116,11 @@ namespace vofdem
                   cell_dofs.begin());
         d.constraints.distribute_local_to_global(local, cell_dofs, d.solid);
       }
-    d.solid.compress(VectorOperation::add);
+    d.finish_projection(d.solid); // alpha_s at the nodes
     d.fluid_fraction_old = d.fluid_fraction;
     d.time_of_old        = d.time_of_new;
     d.time_of_new        = context.time.time;
-    // Lumped-mass projection: alpha_s at the nodes.
-    for (const auto i : d.solid.locally_owned_elements())
-      if (!d.constraints.is_constrained(i))
-        d.solid[i] /= d.lumped_mass[i];
-    d.solid.update_ghost_values();
-    d.constraints.distribute(d.solid);
-    d.solid.update_ghost_values();
-    d.fluid_fraction = 1.;
+    d.fluid_fraction     = 1.;
     d.fluid_fraction -= d.solid;
     d.fluid_fraction.update_ghost_values();
   }

@@ -360,35 +360,8 @@ namespace vofdem
     bed_file                  = prm.get("Bed file");
     fixed_grains              = prm.get_bool("Fixed grains");
     extra_planes.clear();
-    for (const auto &text : split_and_trim(prm.get("Planes"), ';'))
-      {
-        if (text.empty())
-          continue;
-        const auto parts   = split_and_trim(text, ':');
-        const auto numbers = [&](const std::string &vector) {
-          std::vector<double> v;
-          for (const auto &t : split_and_trim(vector, ','))
-            {
-              char        *end = nullptr;
-              const double x   = std::strtod(t.c_str(), &end);
-              check_input(!t.empty() && *end == '\0',
-                          "`Planes` in `" + where + "`: '" + text +
-                            "' is not 'x, y, z : nx, ny, nz' (a point and a normal).");
-              v.push_back(x);
-            }
-          check_input(v.size() == 3,
-                      "`Planes` in `" + where + "`: '" + text +
-                        "' is not 'x, y, z : nx, ny, nz' (a point and a normal).");
-          return Vector3({v[0], v[1], v[2]});
-        };
-        check_input(parts.size() == 2,
-                    "`Planes` in `" + where + "`: '" + text +
-                      "' is not 'x, y, z : nx, ny, nz' (a point and a normal).");
-        const Vector3 point = numbers(parts[0]), normal = numbers(parts[1]);
-        check_input(normal.norm() > 0,
-                    "`Planes` in `" + where + "`: the normal of '" + text + "' is zero.");
-        extra_planes.push_back({point, normal / normal.norm()});
-      }
+    for (const auto &[point, normal] : get_planes(prm, "Planes", where))
+      extra_planes.push_back({to3<3>(point), Vector3({normal[0], normal[1], normal[2]})});
     check_input(settle_energy == 0 ||
                   (!bed_file.empty() && bed_file.find('/') == std::string::npos),
                 "`Bed file` in `" + where +

@@ -843,18 +843,13 @@ namespace vofdem
       flow_rate_boundaries.push_back(
         context.boundaries.id(name, "Flow rate boundaries` in `subsection Fluid"));
     pressure_drop_boundaries.clear();
-    {
-      const auto names = split_and_trim(prm.get("Pressure drop boundaries"), ',');
-      check_input(prm.get("Pressure drop boundaries").find_first_not_of(" \t") ==
-                      std::string::npos ||
-                    names.size() == 2,
-                  "`Pressure drop boundaries` in `subsection Fluid` needs two boundary names "
-                  "'a, b' (or nothing).");
-      if (names.size() == 2)
-        for (const auto &name : names)
-          pressure_drop_boundaries.push_back(
-            context.boundaries.id(name, "Pressure drop boundaries` in `subsection Fluid"));
-    }
+    const auto drop_names = split_and_trim(prm.get("Pressure drop boundaries"), ',');
+    check_input(drop_names.empty() || drop_names.size() == 2,
+                "`Pressure drop boundaries` in `subsection Fluid` needs two boundary names "
+                "'a, b' (or nothing).");
+    for (const auto &name : drop_names)
+      pressure_drop_boundaries.push_back(
+        context.boundaries.id(name, "Pressure drop boundaries` in `subsection Fluid"));
     prm.leave_subsection();
 
     // Boundary conditions, by name.

@@ -83,6 +83,17 @@ namespace vofdem
   std::vector<double>
   get_double_list(ParameterHandler &prm, const std::string &entry);
 
+  /** A comma-separated list of numbers of any length; `entry` names it in the message. */
+  std::vector<double>
+  parse_double_list(const std::string &text, const std::string &entry);
+
+  /**
+   * Planes 'x, y, z : nx, ny, nz', separated by ';', from entry `entry` of the current
+   * subsection (`where` names it): a point on each and its unit normal.
+   */
+  std::vector<std::pair<dealii::Point<3>, dealii::Tensor<1, 3>>>
+  get_planes(ParameterHandler &prm, const std::string &entry, const std::string &where);
+
   /** Split "a, b; c" at `separator` and trim white space; empty items are dropped. */
   std::vector<std::string>
   split_and_trim(const std::string &text, const char separator);
