@@ -63,3 +63,4 @@ vofdem_error_test(bad_input/vof_band_wider_than_domain PRM bad_input/vof_band_wi
 vofdem_error_test(bad_input/dem_plane_malformed PRM bad_input/dem_plane_malformed.prm MESSAGE "`Planes` in `subsection DEM`" "x, y, z : nx, ny, nz")
 vofdem_error_test(bad_input/coupling_slab_inverted PRM bad_input/coupling_slab_inverted.prm MESSAGE "`Measurement slab` in `subsection Coupling`" "z1 < z2")
 vofdem_error_test(bad_input/fluid_pressure_drop_one_boundary PRM bad_input/fluid_pressure_drop_one_boundary.prm MESSAGE "`Pressure drop boundaries` in `subsection Fluid` needs two boundary names")
+vofdem_error_test(bad_input/coupling_bed_bottom_not_a_number PRM bad_input/coupling_bed_bottom_not_a_number.prm MESSAGE "`Bed bottom` in `subsection Coupling` must be `auto` or a height")

@@ -189,7 +189,7 @@ foreach(_ranks 1 2)
     set(_name coupling/packed_bed_np2)
   endif()
   vofdem_reference_test(${_name} PRM scenes/coupling_packed_bed.prm RANKS ${_ranks}
-    CHECKS "slab_pressure_gradient=2000.93:0.03,slab_pressure_gradient=2015.15809379457:1e-6,slab_void_fraction=0.442602713997321:1e-9,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0")
+    CHECKS "slab_pressure_gradient=2000.93:0.03,slab_pressure_gradient=2015.15809379457:1e-6,slab_void_fraction=0.442602713997321:1e-9,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0,pressure_drop=97.5021101313797:1e-6,bed_height=0.058237694390911:1e-9,bed_void_fraction=0.447610192861959:1e-9")
   set_tests_properties(${_name} PROPERTIES FIXTURES_REQUIRED coupling_bed)
 endforeach()
 vofdem_reference_test(coupling/packed_bed_adaptive PRM scenes/coupling_packed_bed_adaptive.prm
