@@ -192,6 +192,16 @@ foreach(_ranks 1 2)
     CHECKS "slab_pressure_gradient=2000.93:0.03,slab_pressure_gradient=2015.15809379457:1e-6,slab_void_fraction=0.442602713997321:1e-9,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0,pressure_drop=97.5021101313797:1e-6,bed_height=0.058237694390911:1e-9,bed_void_fraction=0.447610192861959:1e-9")
   set_tests_properties(${_name} PROPERTIES FIXTURES_REQUIRED coupling_bed)
 endforeach()
+# The same bed on the bottom boundary with a superficial-velocity inlet, 1 and 2 ranks.
+foreach(_ranks 1 2)
+  set(_name coupling/packed_bed_superficial)
+  if(_ranks EQUAL 2)
+    set(_name coupling/packed_bed_superficial_np2)
+  endif()
+  vofdem_reference_test(${_name} PRM scenes/coupling_packed_bed_superficial.prm RANKS ${_ranks}
+    CHECKS "flow_rate_zmin=-6.25e-6:1e-9,flow_rate_zmax=6.25e-6:1e-9,slab_pressure_gradient=2000.93:0.03,slab_pressure_gradient=2013.24570497126:1e-6,pressure_drop=104.192953309408:1e-6,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0")
+  set_tests_properties(${_name} PROPERTIES FIXTURES_REQUIRED coupling_bed)
+endforeach()
 vofdem_reference_test(coupling/packed_bed_adaptive PRM scenes/coupling_packed_bed_adaptive.prm
   CHECKS "cells=132:0,slab_pressure_gradient=1988.39:0.03,slab_void_fraction=0.443192495658155:1e-9,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0")
 set_tests_properties(coupling/packed_bed_adaptive PROPERTIES FIXTURES_REQUIRED coupling_bed)

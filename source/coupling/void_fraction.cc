@@ -136,10 +136,20 @@ namespace vofdem
     std::vector<types::global_dof_index>   dofs;
     std::vector<BoundingBox<dim>>          boxes;
     std::vector<std::vector<unsigned int>> around;
-    std::vector<double>                    kernel;      // scratch
-    std::vector<double>                    accumulated; // per cell and dof, before assembly
-    std::vector<unsigned int>              touched;
-    std::vector<char>                      touched_flag;
+    /** Per cell: 1 if it is an axis-aligned box in front of every plane whose quadrature
+        points, weights and shape values are the tensor products of QGauss<1>(4) and of the
+        1D linear functions (checked), so that compute() can sum-factorise; its lower
+        corner and edge lengths. The 1D points and weights on [0, 1]. */
+    std::vector<char>           tensor_cell;
+    std::vector<Point<dim>>     corner;
+    std::vector<Tensor<1, dim>> edge;
+    std::array<double, 4>       xi{}, omega{};
+    /** factor[i][a] = omega_a phi_i(xi_a), phi_0 = 1 - xi, phi_1 = xi. */
+    std::array<std::array<double, 4>, 2> factor{};
+    std::vector<double>                  kernel;      // scratch
+    std::vector<double>                  accumulated; // per cell and dof, before assembly
+    std::vector<unsigned int>            touched;
+    std::vector<char>                    touched_flag;
   };
 
 
@@ -368,6 +378,130 @@ namespace vofdem
 
 
 
+  namespace
+  {
+    /**
+     * Whether cell c (its points, weights and shape values already stored) is the box
+     * [v0, v1] with Q1 shape functions in lexicographic order and QGauss(4) points with x
+     * running fastest, all in front of the planes: then compute() may evaluate the kernel
+     * and the weights b_i by sum factorisation. Stores its corner and edge lengths.
+     */
+    template <int dim, typename DataType>
+    bool
+    is_tensor_cell(DataType &d, const unsigned int c, const Point<dim> &v0, const Point<dim> &v1)
+    {
+      const unsigned int   n_q = DataType::n_q, n_dofs = 1 << dim;
+      const Tensor<1, dim> h      = v1 - v0;
+      double               volume = 1;
+      for (unsigned int e = 0; e < dim; ++e)
+        {
+          if (!(h[e] > 0))
+            return false;
+          volume *= h[e];
+        }
+      const double tol = 1e-12;
+      for (unsigned int q = 0; q < n_q; ++q)
+        {
+          const unsigned int a[3]   = {q % 4, (q / 4) % 4, q / 16};
+          double             weight = volume;
+          for (unsigned int e = 0; e < dim; ++e)
+            {
+              if (std::abs(v0[e] + h[e] * d.xi[a[e]] - d.points[c * n_q + q][e]) > tol * h[e])
+                return false;
+              weight *= d.omega[a[e]];
+            }
+          if (std::abs(weight - d.JxW[c * n_q + q]) > tol * weight || d.in_front[c * n_q + q] != 1.)
+            return false;
+          for (unsigned int i = 0; i < n_dofs; ++i)
+            {
+              double phi = 1;
+              for (unsigned int e = 0; e < dim; ++e)
+                phi *= (i >> e) & 1 ? d.xi[a[e]] : 1 - d.xi[a[e]];
+              if (std::abs(phi - d.shape[(c * n_q + q) * n_dofs + i]) > tol)
+                return false;
+            }
+        }
+      d.corner[c] = v0;
+      d.edge[c]   = h;
+      return true;
+    }
+    /**
+     * b_i = sum_q w_q JxW_q phi_i(x_q) / total on a tensor cell (see is_tensor_cell()), by
+     * sum factorisation: JxW_q phi_i(x_q) = |cell| prod_e omega_{a_e} phi_{i_e}(xi_{a_e}), so
+     * the 64 x 8 products of the direct sum become 128 + 64 + 32 (3D).
+     */
+    template <int dim>
+    void
+    tensor_weights(const double                               *w,
+                   const std::array<std::array<double, 4>, 2> &P,
+                   const Tensor<1, dim>                       &edge,
+                   const double                                total,
+                   double                                     *b)
+    {
+      double volume = 1;
+      for (unsigned int e = 0; e < dim; ++e)
+        volume *= edge[e];
+      const double scale = volume / total;
+      if constexpr (dim == 3)
+        {
+          double T[4][4][2], S[4][2][2];
+          for (unsigned int bb = 0; bb < 4; ++bb)
+            for (unsigned int a = 0; a < 4; ++a)
+              {
+                double t0 = 0, t1 = 0;
+                for (unsigned int cc = 0; cc < 4; ++cc)
+                  {
+                    const double v = w[a + 4 * bb + 16 * cc];
+                    t0 += v * P[0][cc];
+                    t1 += v * P[1][cc];
+                  }
+                T[a][bb][0] = t0;
+                T[a][bb][1] = t1;
+              }
+          for (unsigned int a = 0; a < 4; ++a)
+            for (unsigned int j = 0; j < 2; ++j)
+              for (unsigned int k = 0; k < 2; ++k)
+                {
+                  double sum = 0;
+                  for (unsigned int bb = 0; bb < 4; ++bb)
+                    sum += T[a][bb][k] * P[j][bb];
+                  S[a][j][k] = sum;
+                }
+          for (unsigned int k = 0; k < 2; ++k)
+            for (unsigned int j = 0; j < 2; ++j)
+              for (unsigned int i = 0; i < 2; ++i)
+                {
+                  double sum = 0;
+                  for (unsigned int a = 0; a < 4; ++a)
+                    sum += S[a][j][k] * P[i][a];
+                  b[i + 2 * j + 4 * k] = scale * sum;
+                }
+        }
+      else
+        {
+          double T[4][2];
+          for (unsigned int a = 0; a < 4; ++a)
+            for (unsigned int j = 0; j < 2; ++j)
+              {
+                double sum = 0;
+                for (unsigned int bb = 0; bb < 4; ++bb)
+                  sum += w[a + 4 * bb] * P[j][bb];
+                T[a][j] = sum;
+              }
+          for (unsigned int j = 0; j < 2; ++j)
+            for (unsigned int i = 0; i < 2; ++i)
+              {
+                double sum = 0;
+                for (unsigned int a = 0; a < 4; ++a)
+                  sum += T[a][j] * P[i][a];
+                b[i + 2 * j] = scale * sum;
+              }
+        }
+    }
+  } // namespace
+
+
+
   template <int dim>
   void
   VoidFraction<dim>::setup_dofs()
@@ -432,6 +566,17 @@ namespace vofdem
     d.accumulated.assign(n_cells * n_dofs * (dim + 1), 0.);
     d.in_front.assign(n_cells * Data::n_q, 1.);
     d.touched_flag.assign(n_cells, 0);
+    d.tensor_cell.assign(n_cells, 0);
+    d.corner.assign(n_cells, Point<dim>());
+    d.edge.assign(n_cells, Tensor<1, dim>());
+    const QGauss<1> q1(4);
+    for (unsigned int a = 0; a < 4; ++a)
+      {
+        d.xi[a]        = q1.point(a)[0];
+        d.omega[a]     = q1.weight(a);
+        d.factor[0][a] = d.omega[a] * (1 - d.xi[a]);
+        d.factor[1][a] = d.omega[a] * d.xi[a];
+      }
     for (const auto &cell : d.dof_handler.active_cell_iterators())
       if (!cell->is_artificial())
         {
@@ -453,6 +598,7 @@ namespace vofdem
           d.boxes[c] =
             BoundingBox<dim>(std::vector<Point<dim>>(d.points.begin() + c * Data::n_q,
                                                      d.points.begin() + (c + 1) * Data::n_q));
+          d.tensor_cell[c] = is_tensor_cell(d, c, cell->vertex(0), cell->vertex((1 << dim) - 1));
         }
     const auto &vertex_to_cells = d.cache.get_vertex_to_cell_map();
     for (const auto &cell : context.triangulation.active_cell_iterators())
@@ -1054,6 +1200,27 @@ namespace vofdem
                     gap2 += gap * gap;
                   }
                 const bool far = gap2 >= L2;
+                if (!far && d.tensor_cell[c])
+                  {
+                    // r^2 from the 1D offsets of the tensor-product points
+                    double dx2[dim][4];
+                    for (unsigned int e = 0; e < dim; ++e)
+                      for (unsigned int a = 0; a < 4; ++a)
+                        {
+                          const double dx = d.corner[c][e] + d.edge[c][e] * d.xi[a] - x[e];
+                          dx2[e][a]       = dx * dx;
+                        }
+                    for (unsigned int q = 0; q < n_q; ++q)
+                      {
+                        double r2 = dx2[0][q % 4] + dx2[1][(q / 4) % 4];
+                        if constexpr (dim == 3)
+                          r2 += dx2[2][q / 16];
+                        const double kq = r2 < L2 ? (1 - r2 / L2) * (1 - r2 / L2) : 0.;
+                        w[q]            = kq;
+                        total += kq * d.JxW[c * n_q + q];
+                      }
+                    continue;
+                  }
                 for (unsigned int q = 0; q < n_q; ++q)
                   {
                     double kq = 0;
@@ -1088,14 +1255,17 @@ namespace vofdem
                 d.grain_cell.push_back(c);
                 d.grain_weight.resize(d.grain_weight.size() + n_dofs, 0.);
                 double *b = &d.grain_weight[d.grain_weight.size() - n_dofs];
-                for (unsigned int q = 0; q < n_q; ++q)
-                  if (w[q] > 0)
-                    {
-                      const double  fac = w[q] * d.JxW[c * n_q + q] / total;
-                      const double *phi = &d.shape[(c * n_q + q) * n_dofs];
-                      for (unsigned int i = 0; i < n_dofs; ++i)
-                        b[i] += fac * phi[i];
-                    }
+                if (d.tensor_cell[c])
+                  tensor_weights<dim>(w, d.factor, d.edge[c], total, b);
+                else
+                  for (unsigned int q = 0; q < n_q; ++q)
+                    if (w[q] > 0)
+                      {
+                        const double  fac = w[q] * d.JxW[c * n_q + q] / total;
+                        const double *phi = &d.shape[(c * n_q + q) * n_dofs];
+                        for (unsigned int i = 0; i < n_dofs; ++i)
+                          b[i] += fac * phi[i];
+                      }
                 double *acc = &d.accumulated[c * stride];
                 for (unsigned int i = 0; i < n_dofs; ++i)
                   acc[i] += volume * b[i];

@@ -85,7 +85,8 @@ namespace vofdem
       velocity,
       slip,
       outflow,
-      pressure
+      pressure,
+      superficial
     };
 
     /**
@@ -299,7 +300,19 @@ namespace vofdem
      * if `homogeneous_too`.
      */
     void
-    make_constraints(const double time, const bool homogeneous_too);
+    make_constraints(const double time,
+                     const bool   homogeneous_too,
+                     const bool   with_void_fraction = false);
+
+    /**
+     * The boundary values of a `superficial velocity` boundary into `constraints`: u = U /
+     * alpha_f at its velocity dofs, scaled by one factor so that the integral of alpha_f u.n
+     * over the boundary is that of U.n (the flux the continuity equation sees).
+     */
+    void
+    add_superficial_velocity(const types::boundary_id   id,
+                             const double               time,
+                             AffineConstraints<double> &constraints);
 
     void
     find_force_dofs();
@@ -681,9 +694,13 @@ namespace vofdem
   {
     prm.declare_entry("Fluid",
                       "unset",
-                      Patterns::Selection("unset|no-slip|velocity|slip|outflow|pressure"),
+                      Patterns::Selection(
+                        "unset|no-slip|velocity|superficial velocity|slip|outflow|pressure"),
                       "The fluid condition: `no-slip` u = 0; `velocity` u = `Fluid "
-                      "velocity`; `slip` u.n = 0 with no tangential stress (symmetry); "
+                      "velocity`; `superficial velocity` alpha_f u = `Fluid velocity` (an "
+                      "inlet into a bed of grains that starts at the boundary: u = U / "
+                      "alpha_f, scaled so that the flux of alpha_f u is that of U); `slip` u.n = 0 "
+                      "with no tangential stress (symmetry); "
                       "`outflow` do-nothing (zero traction, p* = 0 on average, "
                       "hydrostatic when rho = rho_ref); `pressure` traction -p* n with p* = "
                       "`Fluid pressure`. Must be set on every boundary when `subsection "
@@ -693,7 +710,10 @@ namespace vofdem
                       Patterns::Double(),
                       "p* of a `pressure` boundary (Pa).");
     prm.enter_subsection("Fluid velocity");
-    declare_function(prm, dim == 2 ? "0; 0" : "0; 0; 0", "Velocity of a `velocity` boundary.");
+    declare_function(prm,
+                     dim == 2 ? "0; 0" : "0; 0; 0",
+                     "Velocity of a `velocity` boundary, superficial velocity alpha_f u of a "
+                     "`superficial velocity` one.");
     prm.leave_subsection();
   }
 
@@ -862,16 +882,17 @@ namespace vofdem
         const std::string type = prm.get("Fluid");
         check_input(type != "unset",
                     "Boundary '" + boundary_name +
-                      "' has no fluid condition: set `Fluid = no-slip|velocity|slip|outflow|"
-                      "pressure` in `" +
+                      "' has no fluid condition: set `Fluid = no-slip|velocity|superficial "
+                      "velocity|slip|outflow|pressure` in `" +
                       here + "`.");
         FluidBoundary t    = type == "no-slip"  ? FluidBoundary::no_slip :
                              type == "velocity" ? FluidBoundary::velocity :
                              type == "slip"     ? FluidBoundary::slip :
                              type == "outflow"  ? FluidBoundary::outflow :
-                                                  FluidBoundary::pressure;
+                             type == "pressure" ? FluidBoundary::pressure :
+                                                  FluidBoundary::superficial;
         boundary_types[id] = t;
-        if (t == FluidBoundary::velocity)
+        if (t == FluidBoundary::velocity || t == FluidBoundary::superficial)
           {
             prm.enter_subsection("Fluid velocity");
             boundary_velocity[id] =
@@ -973,8 +994,13 @@ namespace vofdem
 
   template <int dim>
   void
-  NavierStokes<dim>::make_constraints(const double time, const bool homogeneous_too)
+  NavierStokes<dim>::make_constraints(const double time,
+                                      const bool   homogeneous_too,
+                                      const bool   with_void_fraction)
   {
+    // A `superficial velocity` boundary divides by alpha_f, which the coefficient sources
+    // (the grains) give only once they are set up: before the first solve (setup,
+    // initial conditions) it takes alpha_f = 1.
     const ComponentMask velocity_mask = fe->component_mask(velocities);
     for (const bool homogeneous : {true, false})
       {
@@ -987,14 +1013,18 @@ namespace vofdem
         std::set<types::boundary_id> slip;
         for (const auto &[id, type] : boundary_types)
           {
-            if (type == FluidBoundary::no_slip || (type == FluidBoundary::velocity && homogeneous))
+            const bool prescribed =
+              type == FluidBoundary::velocity || type == FluidBoundary::superficial;
+            if (type == FluidBoundary::no_slip || (prescribed && homogeneous))
               VectorTools::interpolate_boundary_values(context.mapping,
                                                        dof_handler,
                                                        id,
                                                        Functions::ZeroFunction<dim>(dim + 1),
                                                        c,
                                                        velocity_mask);
-            else if (type == FluidBoundary::velocity)
+            else if (type == FluidBoundary::superficial && with_void_fraction)
+              add_superficial_velocity(id, time, c);
+            else if (prescribed)
               VectorTools::interpolate_boundary_values(
                 context.mapping,
                 dof_handler,
@@ -1024,6 +1054,91 @@ namespace vofdem
           }
         c.close();
       }
+  }
+
+
+
+  template <int dim>
+  void
+  NavierStokes<dim>::add_superficial_velocity(const types::boundary_id   id,
+                                              const double               time,
+                                              AffineConstraints<double> &constraints)
+  {
+    // Seed eq. 4 carries the flux alpha_f u: an inlet into a bed that starts at the boundary
+    // prescribes the superficial velocity U = alpha_f u, i.e. the interstitial u = U / alpha_f
+    // at each velocity dof. The product of the two interpolants differs from U between the
+    // dofs; one factor per boundary makes the discrete inflow exactly that of U (else the
+    // continuity equation, with all other boundaries prescribed, would be incompatible).
+    FunctionParser<dim> &velocity = *boundary_velocity.at(id);
+    velocity.set_time(time);
+    const Quadrature<dim> at_support(fe->get_unit_support_points());
+    FEValues<dim> support_values(context.mapping, *fe, at_support, update_quadrature_points);
+    const QGauss<dim - 1>                     q_face(velocity_degree + 1);
+    FEFaceValues<dim>                         face_values(context.mapping,
+                                  *fe,
+                                  q_face,
+                                  update_values | update_normal_vectors | update_quadrature_points |
+                                    update_JxW_values);
+    const unsigned int                        n_dofs = fe->n_dofs_per_cell();
+    std::vector<types::global_dof_index>      dofs(n_dofs);
+    std::vector<double>                       alpha(n_dofs), local(n_dofs);
+    std::map<types::global_dof_index, double> values;
+    ExactSum                                  wanted, carried;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      {
+        if (!(cell->is_locally_owned() || cell->is_ghost()) || !cell->at_boundary())
+          continue;
+        bool on_boundary = false;
+        for (const auto f : cell->face_indices())
+          on_boundary |= cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == id;
+        if (!on_boundary)
+          continue;
+        support_values.reinit(cell);
+        fill_coefficients(cell, support_values.get_quadrature_points());
+        alpha = coefficients.void_fraction;
+        cell->get_dof_indices(dofs);
+        for (const auto f : cell->face_indices())
+          {
+            if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != id)
+              continue;
+            std::fill(local.begin(), local.end(), 0.);
+            for (unsigned int i = 0; i < n_dofs; ++i)
+              if (shape_component[i] < dim && fe->has_support_on_face(i, f))
+                {
+                  AssertThrow(alpha[i] > 0, ExcInternalError());
+                  local[i] =
+                    velocity.value(support_values.quadrature_point(i), shape_component[i]) /
+                    alpha[i];
+                  values[dofs[i]] = local[i];
+                }
+            if (!cell->is_locally_owned())
+              continue;
+            face_values.reinit(cell, f);
+            fill_coefficients(cell, face_values.get_quadrature_points());
+            for (unsigned int q = 0; q < q_face.size(); ++q)
+              {
+                const Point<dim>     &x   = face_values.quadrature_point(q);
+                const Tensor<1, dim> &n   = face_values.normal_vector(q);
+                double                u_n = 0, big_u_n = 0;
+                for (unsigned int i = 0; i < n_dofs; ++i)
+                  if (local[i] != 0)
+                    u_n += local[i] * face_values.shape_value(i, q) * n[shape_component[i]];
+                for (unsigned int c = 0; c < dim; ++c)
+                  big_u_n += velocity.value(x, c) * n[c];
+                wanted += big_u_n * face_values.JxW(q);
+                carried += coefficients.void_fraction[q] * u_n * face_values.JxW(q);
+              }
+          }
+      }
+    std::vector<ExactSum> sums{wanted, carried};
+    ExactSum::reduce(sums, comm);
+    const double factor = sums[1].value() != 0 ? sums[0].value() / sums[1].value() : 1.;
+    for (const auto &[dof, value] : values)
+      if (!constraints.is_constrained(dof))
+        {
+          constraints.add_line(dof);
+          constraints.set_inhomogeneity(dof, factor * value);
+        }
   }
 
 
@@ -1563,7 +1678,7 @@ namespace vofdem
   void
   NavierStokes<dim>::newton_solve()
   {
-    make_constraints(context.time.time, false);
+    make_constraints(context.time.time, false, true);
     // Initial guess: the last solution, extrapolated linearly in time when there is
     // a history (halves the Newton iterations of smooth transients), with this
     // step's boundary values.
@@ -2053,8 +2168,10 @@ namespace vofdem
                     {
                       face_values.reinit(cell, f);
                       face_values[velocities].get_function_values(present, uf);
+                      // alpha_f of the prm and of the grains
+                      fill_coefficients(cell, face_values.get_quadrature_points());
                       for (unsigned int q = 0; q < q_face.size(); ++q)
-                        rates[b] += void_fraction.value(face_values.quadrature_point(q)) *
+                        rates[b] += coefficients.void_fraction[q] *
                                     (uf[q] * face_values.normal_vector(q)) * face_values.JxW(q);
                     }
         ExactSum::reduce(rates, comm);
