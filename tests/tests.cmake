@@ -155,6 +155,18 @@ add_test(NAME dem/sleeping_matches_awake_np2
 set_tests_properties(dem/sleeping_matches_awake_np2 PROPERTIES FIXTURES_REQUIRED dem_bed
   LABELS quick PROCESSORS 2)
 
+# Sleeping, waking: one grain dropped onto the sleeping bed of dem/bed_settle (see the scene)
+add_test(NAME dem/wake_setup
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/add_grain.py
+    ${CMAKE_CURRENT_BINARY_DIR}/work/dem/bed_settle/output/bed.data
+    ${CMAKE_CURRENT_BINARY_DIR}/work/dem/wake_setup/bed-and-grain.data
+    --position 0.01,0.01,0.03 --diameter 2e-3)
+set_tests_properties(dem/wake_setup PROPERTIES FIXTURES_REQUIRED dem_bed
+  FIXTURES_SETUP dem_wake LABELS quick)
+vofdem_reference_test(dem/wake_np2 PRM scenes/dem_wake.prm RANKS 2
+  CHECKS "sleeping@0.056:0.064>=320,min(sleeping)@0.066:0.12<=50,max_overlap<=1e-4,particles=356:0")
+set_tests_properties(dem/wake_np2 PROPERTIES FIXTURES_REQUIRED "dem_bed;dem_wake")
+
 # --- coupling ----------------------------------------------------------------------------
 vofdem_reference_test(coupling/void_fraction PRM scenes/coupling_void_fraction.prm
   CHECKS "void_fraction_conservation_error<=1e-12,particles=355:0")

@@ -7,7 +7,7 @@ last `--average` seconds, and prints:
   - the slab pressure gradient normalised by (1 - eps_slab)(rho_p - rho) g;
   - U_mf where the packed-bed curve (a U + b U^2 fitted to the packed levels) meets the plateau,
     against the drag law's own U_mf at the measured eps_mf and against Wen & Yu (21.7 mm/s);
-  - the bed expansion against Richardson-Zaki.
+  - the bed expansion against Richardson-Zaki and against the drag law's own balance.
 With --plot it writes the Delta P - U curve as a PNG.
 
 Usage: benchmarks/fluidized-bed/analyze.py output/fluidized-bed/statistics.csv [--plot doc/images/fluidized-bed.png]
@@ -33,6 +33,19 @@ def schedule():
         dur = FIRST if k == 0 else EACH
         yield u, t, t + dur
         t += dur
+
+
+def balance_void_fraction(u):
+    """The void fraction at which the law's drag at superficial velocity u carries a uniform
+    bed: the expansion the drag law itself predicts."""
+    lo, hi = 0.4, 0.99
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if drag_law_gradient(mid, u) > (1 - mid) * (RHO_P - RHO) * G:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
 
 
 def drag_law_umf(eps):
@@ -144,10 +157,11 @@ def main():
     ret = RHO * ut * D / MU
     n = (4.7 + 0.41 * ret**0.75) / (1 + 0.175 * ret**0.75)
     print(f"\nRichardson-Zaki: U_t = {ut:.4f} m/s (Koch-Hill, single grain), Re_t = {ret:.1f}, n = {n:.3f} (Rowe)")
-    print("| U (mm/s) | eps bed | eps slab | eps R-Z = (U/U_t)^(1/n) |")
-    print("|---|---|---|---|")
+    print("| U (mm/s) | eps bed | eps slab | eps R-Z = (U/U_t)^(1/n) | eps of the Koch-Hill balance |")
+    print("|---|---|---|---|---|")
     for m in fluid:
-        print(f"| {1e3*m['U']:.0f} | {m['bed_void_fraction']:.4f} | {m['slab_void_fraction']:.4f} | {(m['U']/ut)**(1/n):.4f} |")
+        print(f"| {1e3*m['U']:.0f} | {m['bed_void_fraction']:.4f} | {m['slab_void_fraction']:.4f} | "
+              f"{(m['U']/ut)**(1/n):.4f} | {balance_void_fraction(m['U']):.4f} |")
     print(f"\nlargest momentum balance error: {max(m['momentum_balance_error'] for m in levels):.1e}; "
           f"grains at the end: {levels[-1]['particles']:.0f}")
     if a.plot:

@@ -11,7 +11,9 @@ Modes:
            contains each expected text
   reference  run a scene and check columns of its last row against reference values:
            --checks "column=value:relative_tolerance,..." (last row), or "column<=bound",
-           "column>=bound", "|column|<=bound" (every row)
+           "column>=bound", "|column|<=bound" (every row), "column@t1:t2<=bound" (every
+           row with t1 <= time <= t2), "min(column)@t1:t2<=bound" and
+           "max(column)@t1:t2>=bound" (some row of the window)
   convergence  run a scene at several `Initial global refinement` levels, print the
            errors and observed orders, and check the orders of the two finest levels:
            `column=order` within --order-tolerance, `column>=order` at least that
@@ -190,19 +192,41 @@ def main():
         ok = True
         for item in args.checks.split(","):
             if "<=" in item or ">=" in item:
-                # a bound on every row: column<=value, column>=value, |column|<=value
+                # a bound on every row: column<=value, column>=value, |column|<=value;
+                # column@t1:t2<=value on the rows with t1 <= time <= t2 only; and
+                # min(column)@t1:t2<=value, max(column)@t1:t2>=value: on some row there
                 upper = "<=" in item
                 name, bound = item.split("<=" if upper else ">=")
+                window = rows
+                if "@" in name:
+                    name, span = name.split("@")
+                    t1, t2 = (float(t) for t in span.split(":"))
+                    window = [r for r in rows if t1 <= float(r["time"]) <= t2]
+                    if not window:
+                        print("%s: no rows with time in [%g, %g] FAILED" % (item, t1, t2))
+                        ok = False
+                        continue
+                some = name.startswith("min(") or name.startswith("max(")
+                if some:
+                    # the best row, not the worst, must meet the bound
+                    if (name.startswith("min(")) != upper:
+                        sys.exit("check '%s': use min(...)<= or max(...)>=" % item)
+                    name = name[4:-1]
                 magnitude = name.startswith("|") and name.endswith("|")
                 name = name.strip("|")
-                values = [float(r[name]) for r in rows]
+                values = [float(r[name]) for r in window]
                 if magnitude:
                     values = [abs(v) for v in values]
-                worst = max(values) if upper else min(values)
+                if some:
+                    worst = min(values) if upper else max(values)
+                else:
+                    worst = max(values) if upper else min(values)
                 good = worst <= float(bound) if upper else worst >= float(bound)
+                what = ("smallest" if upper else "largest") if some else \
+                    ("largest" if upper else "smallest")
                 print("%-22s %s over %d rows %.12g (allowed %s %.12g) %s" % (
-                    ("|%s|" % name) if magnitude else name, "largest" if upper else "smallest",
-                    len(rows), worst, "<=" if upper else ">=", float(bound),
+                    ("|%s|" % name) if magnitude else name, what,
+                    len(window), worst, "<=" if upper else ">=", float(bound),
                     "ok" if good else "FAILED"))
                 ok = ok and good
                 continue
