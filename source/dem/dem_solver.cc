@@ -17,12 +17,14 @@
 #include <boost/archive/text_iarchive.hpp>
 #include <boost/archive/text_oarchive.hpp>
 #include <boost/serialization/unordered_map.hpp>
+#include <boost/serialization/vector.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <sstream>
 #include <unordered_map>
 
@@ -271,7 +273,11 @@ namespace vofdem
 
 
   template <int dim>
-  DEMSolver<dim>::~DEMSolver() = default;
+  DEMSolver<dim>::~DEMSolver()
+  {
+    if (ghost_communicator != MPI_COMM_NULL)
+      Utilities::MPI::free_communicator(ghost_communicator);
+  }
 
 
 
@@ -697,6 +703,7 @@ namespace vofdem
       }
     for (auto it = handler.begin_ghost(); it != handler.end_ghost(); ++it)
       grains.push_back(it);
+    setup_ghost_exchange();
 
     position_at_rebuild.resize(n_local);
     double d_max = 0;
@@ -837,13 +844,26 @@ namespace vofdem
     for (unsigned int k = 0; k < n; ++k)
       {
         const auto props = grains[k]->get_properties();
-        x_[k]            = to3<dim>(grains[k]->get_location());
-        v_[k]            = slot(props, velocity);
-        w_[k]            = slot(props, omega);
-        r_[k]            = 0.5 * props[diameter];
-        m_[k]            = rho * M_PI * 8 * r_[k] * r_[k] * r_[k] / 6;
-        asleep_[k]       = sleeping && props[quiet] >= sleep_time;
-        mat_[k]          = static_cast<unsigned int>(props[material_slot]);
+        if (k < n_local)
+          {
+            x_[k]      = to3<dim>(grains[k]->get_location());
+            v_[k]      = slot(props, velocity);
+            w_[k]      = slot(props, omega);
+            asleep_[k] = sleeping && props[quiet] >= sleep_time;
+          }
+        else
+          {
+            // a ghost: its state of this step from exchange_ghost_state()
+            const double *g = &ghost_state[ghost_values * (k - n_local)];
+            x_[k]           = Vector3({g[0], g[1], g[2]});
+            v_[k]           = Vector3({g[3], g[4], g[5]});
+            w_[k]           = Vector3({g[6], g[7], g[8]});
+            asleep_[k]      = sleeping && g[9] >= sleep_time;
+          }
+        // constant between rebuilds, also for ghosts
+        r_[k]   = 0.5 * props[diameter];
+        m_[k]   = rho * M_PI * 8 * r_[k] * r_[k] * r_[k] / 6;
+        mat_[k] = static_cast<unsigned int>(props[material_slot]);
         if (k < n_local)
           {
             // gravity, and the force of the fluid when the coupling set one
@@ -1011,6 +1031,137 @@ namespace vofdem
 
   template <int dim>
   void
+  DEMSolver<dim>::setup_ghost_exchange()
+  {
+    // The ghosts as the ParticleHandler just sent them, and who owns each.
+    const unsigned int n_ghosts = grains.size() - n_local;
+    ghost_state.resize(ghost_values * n_ghosts);
+    std::map<unsigned int, std::vector<types::particle_index>> wanted;
+    std::map<unsigned int, std::vector<unsigned int>>          slots;
+    for (unsigned int k = n_local; k < grains.size(); ++k)
+      {
+        const auto    props = grains[k]->get_properties();
+        const Vector3 x     = to3<dim>(grains[k]->get_location());
+        double       *g     = &ghost_state[ghost_values * (k - n_local)];
+        for (unsigned int c = 0; c < 3; ++c)
+          {
+            g[c]     = x[c];
+            g[3 + c] = props[velocity + c];
+            g[6 + c] = props[omega + c];
+          }
+        g[9]                     = props[quiet];
+        const unsigned int owner = grains[k]->get_surrounding_cell()->subdomain_id();
+        wanted[owner].push_back(grains[k]->get_id());
+        slots[owner].push_back(k);
+      }
+    if (Utilities::MPI::n_mpi_processes(context.mpi_communicator) == 1)
+      {
+        AssertDimension(n_ghosts, 0);
+        return;
+      }
+    if (ghost_communicator == MPI_COMM_NULL)
+      ghost_communicator = Utilities::MPI::duplicate_communicator(context.mpi_communicator);
+    receive_peers.clear();
+    receive_slots.clear();
+    for (auto &[rank, k] : slots)
+      {
+        receive_peers.push_back(rank);
+        receive_slots.push_back(std::move(k));
+      }
+    // Each owner learns which of its grains each peer holds, in the peer's order.
+    const auto asked = Utilities::MPI::some_to_some(context.mpi_communicator, wanted);
+    std::unordered_map<types::particle_index, unsigned int> local_of;
+    local_of.reserve(n_local);
+    for (unsigned int k = 0; k < n_local; ++k)
+      local_of[grains[k]->get_id()] = k;
+    send_peers.clear();
+    send_grains.clear();
+    for (const auto &[rank, ids] : asked)
+      {
+        std::vector<unsigned int> which(ids.size());
+        for (unsigned int j = 0; j < ids.size(); ++j)
+          {
+            const auto found = local_of.find(ids[j]);
+            AssertThrow(found != local_of.end(),
+                        ExcMessage("DEM ghost exchange: rank " + std::to_string(rank) +
+                                   " holds grain " + std::to_string(ids[j]) +
+                                   " as a ghost of this rank, which does not own it."));
+            which[j] = found->second;
+          }
+        send_peers.push_back(rank);
+        send_grains.push_back(std::move(which));
+      }
+    send_buffers.resize(send_peers.size());
+    receive_buffers.resize(receive_peers.size());
+    for (unsigned int p = 0; p < send_peers.size(); ++p)
+      send_buffers[p].resize(ghost_values * send_grains[p].size());
+    for (unsigned int p = 0; p < receive_peers.size(); ++p)
+      receive_buffers[p].resize(ghost_values * receive_slots[p].size());
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::exchange_ghost_state()
+  {
+    if (ghost_communicator == MPI_COMM_NULL)
+      return; // one rank: no ghosts
+    const int                tag = 1;
+    std::vector<MPI_Request> requests(send_peers.size() + receive_peers.size());
+    for (unsigned int p = 0; p < receive_peers.size(); ++p)
+      {
+        const int ierr = MPI_Irecv(receive_buffers[p].data(),
+                                   receive_buffers[p].size(),
+                                   MPI_DOUBLE,
+                                   receive_peers[p],
+                                   tag,
+                                   ghost_communicator,
+                                   &requests[p]);
+        AssertThrowMPI(ierr);
+      }
+    for (unsigned int p = 0; p < send_peers.size(); ++p)
+      {
+        double *b = send_buffers[p].data();
+        for (const unsigned int k : send_grains[p])
+          {
+            const auto    props = grains[k]->get_properties();
+            const Vector3 x     = to3<dim>(grains[k]->get_location());
+            for (unsigned int c = 0; c < 3; ++c)
+              {
+                b[c]     = x[c];
+                b[3 + c] = props[velocity + c];
+                b[6 + c] = props[omega + c];
+              }
+            b[9] = props[quiet];
+            b += ghost_values;
+          }
+        const int ierr = MPI_Isend(send_buffers[p].data(),
+                                   send_buffers[p].size(),
+                                   MPI_DOUBLE,
+                                   send_peers[p],
+                                   tag,
+                                   ghost_communicator,
+                                   &requests[receive_peers.size() + p]);
+        AssertThrowMPI(ierr);
+      }
+    const int ierr = MPI_Waitall(requests.size(), requests.data(), MPI_STATUSES_IGNORE);
+    AssertThrowMPI(ierr);
+    for (unsigned int p = 0; p < receive_peers.size(); ++p)
+      {
+        const double *b = receive_buffers[p].data();
+        for (const unsigned int k : receive_slots[p])
+          {
+            std::copy(b, b + ghost_values, &ghost_state[ghost_values * (k - n_local)]);
+            b += ghost_values;
+          }
+      }
+  }
+
+
+
+  template <int dim>
+  void
   DEMSolver<dim>::step(const double dt)
   {
     dt_step          = dt;
@@ -1054,7 +1205,7 @@ namespace vofdem
     else
       {
         TimerOutput::Scope scope(context.timer, "dem: ghost update");
-        particles.handler().update_ghost_particles();
+        exchange_ghost_state();
       }
 
     compute_forces();

@@ -3,6 +3,8 @@
 // planar walls.
 #pragma once
 
+#include <mpi.h>
+
 #include <deal.II/base/parameter_handler.h>
 
 #include <deal.II/particles/particle_iterator.h>
@@ -225,6 +227,29 @@ namespace vofdem
     std::vector<unsigned int> mat_;
     /** Histories from a checkpoint, for the first rebuild after it. */
     std::string restored_state;
+    /**
+     * Between two rebuilds the ghosts' changing state (position, velocity, angular velocity,
+     * rest time: ghost_values doubles each) comes from exchange_ghost_state(), not from
+     * ParticleHandler::update_ghost_particles(), which sends every property, the reference
+     * location and the id of every ghost. Per peer rank: the local grains it holds as ghosts
+     * (send), the ghost slots it fills here (receive), their buffers.
+     */
+    static constexpr unsigned int          ghost_values = 10;
+    std::vector<unsigned int>              send_peers, receive_peers;
+    std::vector<std::vector<unsigned int>> send_grains, receive_slots;
+    std::vector<std::vector<double>>       send_buffers, receive_buffers;
+    /** The state of ghost k - n_local at ghost_values * (k - n_local). */
+    std::vector<double> ghost_state;
+    /** A duplicate of the simulation's communicator for these messages. */
+    MPI_Comm ghost_communicator = MPI_COMM_NULL;
+
+    /** The peers and their lists, after the ParticleHandler's ghost exchange (collective). */
+    void
+    setup_ghost_exchange();
+
+    /** Send the state of the local grains others hold as ghosts, receive ours (collective). */
+    void
+    exchange_ghost_state();
 
     // statistics of the last force computation
     unsigned long long n_contacts  = 0;
