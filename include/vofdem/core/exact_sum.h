@@ -62,26 +62,26 @@ namespace vofdem
         ++n_non_finite; // the sum is NaN: statistics then stop the run
         return;
       }
-    if (biased_exponent == 0 && mantissa == 0)
-      return;
-    // |x| = mantissa 2^(position - 1074), exactly; subnormals have position 0.
-    int position = 0;
+    // |x| = mantissa 2^(position - 1074), exactly; subnormals (and zero) have position 0.
+    unsigned int position = 0;
     if (biased_exponent > 0)
       {
         mantissa |= std::uint64_t(1) << 52;
-        position = static_cast<int>(biased_exponent) - 1;
+        position = static_cast<unsigned int>(biased_exponent) - 1;
       }
-    const int k     = position / 32;
-    const int shift = position % 32;
-    // The 85-bit number mantissa * 2^shift in three 32-bit chunks.
+    const unsigned int k     = position / 32;
+    const unsigned int shift = position % 32;
+    // The 85-bit number mantissa * 2^shift in three 32-bit chunks (without a branch:
+    // mantissa < 2^53, so (mantissa >> 1) >> (63 - shift) is 0 for shift = 0).
     const std::uint64_t mask   = 0xffffffffu;
     const std::uint64_t low    = (mantissa << shift) & mask;
     const std::uint64_t middle = (mantissa >> (32 - shift)) & mask;
-    const std::uint64_t high   = shift == 0 ? 0 : mantissa >> (64 - shift);
-    const std::int64_t  sign   = (bits >> 63) ? -1 : 1;
-    chunks[k] += sign * static_cast<std::int64_t>(low);
-    chunks[k + 1] += sign * static_cast<std::int64_t>(middle);
-    chunks[k + 2] += sign * static_cast<std::int64_t>(high);
+    const std::uint64_t high   = (mantissa >> 1) >> (63 - shift);
+    // negate without a multiply: (v ^ s) - s with s = 0 or -1
+    const std::int64_t s = -static_cast<std::int64_t>(bits >> 63);
+    chunks[k] += (static_cast<std::int64_t>(low) ^ s) - s;
+    chunks[k + 1] += (static_cast<std::int64_t>(middle) ^ s) - s;
+    chunks[k + 2] += (static_cast<std::int64_t>(high) ^ s) - s;
     if (++n_since_normalize == (1u << 30))
       normalize();
   }
