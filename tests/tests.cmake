@@ -214,6 +214,16 @@ foreach(_ranks 1 2)
     CHECKS "flow_rate_zmin=-6.25e-6:1e-9,flow_rate_zmax=6.25e-6:1e-9,slab_pressure_gradient=2000.93:0.03,slab_pressure_gradient=2013.24570497126:1e-6,pressure_drop=104.192953309408:1e-6,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0")
   set_tests_properties(${_name} PROPERTIES FIXTURES_REQUIRED coupling_bed)
 endforeach()
+# The fluidised bed, short: the plateau of its first 0.3 s on 2 ranks. The shipped prm
+# includes prm/packed-bed.prm relative to the project root; the test runs elsewhere, so it
+# reads a copy whose include has the absolute path (made here, from the shipped file).
+file(READ ${VOFDEM_SOURCE_DIR}/prm/fluidized-bed.prm _fluidized_bed)
+string(REPLACE "include prm/" "include ${VOFDEM_SOURCE_DIR}/prm/" _fluidized_bed "${_fluidized_bed}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/scenes/fluidized-bed-shipped.prm "${_fluidized_bed}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${VOFDEM_SOURCE_DIR}/prm/fluidized-bed.prm)
+vofdem_reference_test(coupling/fluidized_bed_np2 PRM scenes/coupling_fluidized_bed.prm RANKS 2
+  CHECKS "pressure_drop@0.24:0.3>=459.73,pressure_drop@0.24:0.3<=488.17,flow_rate_zmin=-3.125e-5:1e-9,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0")
+set_tests_properties(coupling/fluidized_bed_np2 PROPERTIES FIXTURES_REQUIRED coupling_bed)
 vofdem_reference_test(coupling/packed_bed_adaptive PRM scenes/coupling_packed_bed_adaptive.prm
   CHECKS "cells=132:0,slab_pressure_gradient=1988.39:0.03,slab_void_fraction=0.443192495658155:1e-9,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0")
 set_tests_properties(coupling/packed_bed_adaptive PROPERTIES FIXTURES_REQUIRED coupling_bed)
