@@ -195,25 +195,22 @@ vofdem_reference_test(coupling/poiseuille_forces PRM scenes/coupling_poiseuille_
 vofdem_reference_test(coupling/bed_column PRM scenes/coupling_bed_column.prm
   CHECKS "particles=4800:0,particle_centroid_z=0.0416188471954555:1e-4")
 set_tests_properties(coupling/bed_column PROPERTIES FIXTURES_SETUP coupling_bed)
-foreach(_ranks 1 2)
-  set(_name coupling/packed_bed)
-  if(_ranks EQUAL 2)
-    set(_name coupling/packed_bed_np2)
-  endif()
-  vofdem_reference_test(${_name} PRM scenes/coupling_packed_bed.prm RANKS ${_ranks}
-    CHECKS "slab_pressure_gradient=2000.93:0.03,slab_pressure_gradient=2015.15809379457:1e-6,slab_void_fraction=0.442602713997321:1e-9,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0,pressure_drop=97.5021101313797:1e-6,bed_height=0.058237694390911:1e-9,bed_void_fraction=0.447610192861959:1e-9")
-  set_tests_properties(${_name} PROPERTIES FIXTURES_REQUIRED coupling_bed)
-endforeach()
+# A reference test on the bed of coupling/bed_column, as NAME on 1 rank and NAME_np2 on 2.
+function(_bed_test_1_2 NAME PRM CHECKS)
+  foreach(_ranks 1 2)
+    set(_name ${NAME})
+    if(_ranks EQUAL 2)
+      set(_name ${NAME}_np2)
+    endif()
+    vofdem_reference_test(${_name} PRM ${PRM} RANKS ${_ranks} CHECKS "${CHECKS}")
+    set_tests_properties(${_name} PROPERTIES FIXTURES_REQUIRED coupling_bed)
+  endforeach()
+endfunction()
+_bed_test_1_2(coupling/packed_bed scenes/coupling_packed_bed.prm
+  "slab_pressure_gradient=2000.93:0.03,slab_pressure_gradient=2015.15809379457:1e-6,slab_void_fraction=0.442602713997321:1e-9,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0,pressure_drop=97.5021101313797:1e-6,bed_height=0.058237694390911:1e-9,bed_void_fraction=0.447610192861959:1e-9")
 # The same bed on the bottom boundary with a superficial-velocity inlet, 1 and 2 ranks.
-foreach(_ranks 1 2)
-  set(_name coupling/packed_bed_superficial)
-  if(_ranks EQUAL 2)
-    set(_name coupling/packed_bed_superficial_np2)
-  endif()
-  vofdem_reference_test(${_name} PRM scenes/coupling_packed_bed_superficial.prm RANKS ${_ranks}
-    CHECKS "flow_rate_zmin=-6.25e-6:1e-9,flow_rate_zmax=6.25e-6:1e-9,slab_pressure_gradient=2000.93:0.03,slab_pressure_gradient=2013.24570497126:1e-6,pressure_drop=104.192953309408:1e-6,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0")
-  set_tests_properties(${_name} PROPERTIES FIXTURES_REQUIRED coupling_bed)
-endforeach()
+_bed_test_1_2(coupling/packed_bed_superficial scenes/coupling_packed_bed_superficial.prm
+  "flow_rate_zmin=-6.25e-6:1e-9,flow_rate_zmax=6.25e-6:1e-9,slab_pressure_gradient=2000.93:0.03,slab_pressure_gradient=2013.24570497126:1e-6,pressure_drop=104.192953309408:1e-6,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0")
 # The fluidised bed, short: the plateau of its first 0.3 s on 2 ranks. The shipped prm
 # includes prm/packed-bed.prm relative to the project root; the test runs elsewhere, so it
 # reads a copy whose include has the absolute path (made here, from the shipped file).

@@ -1031,6 +1031,23 @@ namespace vofdem
 
   template <int dim>
   void
+  DEMSolver<dim>::pack_ghost_values(const unsigned int k, double *out) const
+  {
+    const auto    props = grains[k]->get_properties();
+    const Vector3 x     = to3<dim>(grains[k]->get_location());
+    for (unsigned int c = 0; c < 3; ++c)
+      {
+        out[c]     = x[c];
+        out[3 + c] = props[velocity + c];
+        out[6 + c] = props[omega + c];
+      }
+    out[9] = props[quiet];
+  }
+
+
+
+  template <int dim>
+  void
   DEMSolver<dim>::setup_ghost_exchange()
   {
     // The ghosts as the ParticleHandler just sent them, and who owns each.
@@ -1040,16 +1057,7 @@ namespace vofdem
     std::map<unsigned int, std::vector<unsigned int>>          slots;
     for (unsigned int k = n_local; k < grains.size(); ++k)
       {
-        const auto    props = grains[k]->get_properties();
-        const Vector3 x     = to3<dim>(grains[k]->get_location());
-        double       *g     = &ghost_state[ghost_values * (k - n_local)];
-        for (unsigned int c = 0; c < 3; ++c)
-          {
-            g[c]     = x[c];
-            g[3 + c] = props[velocity + c];
-            g[6 + c] = props[omega + c];
-          }
-        g[9]                     = props[quiet];
+        pack_ghost_values(k, &ghost_state[ghost_values * (k - n_local)]);
         const unsigned int owner = grains[k]->get_surrounding_cell()->subdomain_id();
         wanted[owner].push_back(grains[k]->get_id());
         slots[owner].push_back(k);
@@ -1125,15 +1133,7 @@ namespace vofdem
         double *b = send_buffers[p].data();
         for (const unsigned int k : send_grains[p])
           {
-            const auto    props = grains[k]->get_properties();
-            const Vector3 x     = to3<dim>(grains[k]->get_location());
-            for (unsigned int c = 0; c < 3; ++c)
-              {
-                b[c]     = x[c];
-                b[3 + c] = props[velocity + c];
-                b[6 + c] = props[omega + c];
-              }
-            b[9] = props[quiet];
+            pack_ghost_values(k, b);
             b += ghost_values;
           }
         const int ierr = MPI_Isend(send_buffers[p].data(),

@@ -25,6 +25,9 @@ def main():
     atom_rows = [l for l in lines[atoms + 1:velocities] if l.strip()]
     n = len(atom_rows)
     density = atom_rows[0].split()[3]
+    # the last non-blank row of each section
+    last_atom = max(i for i in range(atoms + 1, velocities) if lines[i].strip())
+    last_velocity = max(i for i in range(velocities + 1, len(lines)) if lines[i].strip())
     out = []
     for i, line in enumerate(lines):
         if line.strip().endswith("atoms"):
@@ -34,12 +37,10 @@ def main():
             line = "%.17g %.17g zlo zhi" % (min(lo, x[2] - a.diameter / 2),
                                             max(hi, x[2] + a.diameter / 2))
         out.append(line)
-        if i == atoms + n + 1:  # after the last atom row (one blank line follows the header)
+        if i == last_atom:
             out.append("%d 1 %.17g %s %.17g %.17g %.17g" % (n + 1, a.diameter, density, *x))
-    # the velocity row after the last one
-    last_velocity = max(i for i, l in enumerate(out) if l.strip() and i > out.index(
-        next(l for l in out if l.startswith("Velocities"))))
-    out.insert(last_velocity + 1, "%d %.17g %.17g %.17g 0 0 0" % (n + 1, *v))
+        elif i == last_velocity:
+            out.append("%d %.17g %.17g %.17g 0 0 0" % (n + 1, *v))
     os.makedirs(os.path.dirname(os.path.abspath(a.output)), exist_ok=True)
     open(a.output, "w").write("\n".join(out))
 

@@ -247,6 +247,10 @@ namespace vofdem
     void
     setup_ghost_exchange();
 
+    /** The ghost_values doubles of grain k's changing state (x, v, omega, rest time). */
+    void
+    pack_ghost_values(const unsigned int k, double *out) const;
+
     /** Send the state of the local grains others hold as ghosts, receive ours (collective). */
     void
     exchange_ghost_state();
