@@ -705,6 +705,21 @@ namespace vofdem
       grains.push_back(it);
     setup_ghost_exchange();
 
+    // Radius, mass and material of every grain the rank sees: constant until the next rebuild.
+    {
+      const double rho = material.density;
+      r_.resize(grains.size());
+      m_.resize(grains.size());
+      mat_.resize(grains.size());
+      for (unsigned int k = 0; k < grains.size(); ++k)
+        {
+          const auto props = grains[k]->get_properties();
+          r_[k]            = 0.5 * props[diameter];
+          m_[k]            = rho * M_PI * 8 * r_[k] * r_[k] * r_[k] / 6;
+          mat_[k]          = static_cast<unsigned int>(props[material_slot]);
+        }
+    }
+
     position_at_rebuild.resize(n_local);
     double d_max = 0;
     for (unsigned int k = 0; k < grains.size(); ++k)
@@ -823,23 +838,20 @@ namespace vofdem
   void
   DEMSolver<dim>::compute_forces_with()
   {
-    const double       dt  = dt_step;
-    const double       rho = material.density;
-    const unsigned int n   = grains.size();
-    n_contacts             = 0;
-    max_overlap            = 0;
+    const double       dt = dt_step;
+    const unsigned int n  = grains.size();
+    n_contacts            = 0;
+    max_overlap           = 0;
 
     // Gather the state into contiguous arrays once (the pair loop below then
     // touches no particle iterator, map or virtual function).
+    // (radius, mass and material: constant between rebuilds, set by rebuild())
     x_.resize(n);
     v_.resize(n);
     w_.resize(n);
-    r_.resize(n);
-    m_.resize(n);
     f_.resize(n_local);
     t_.resize(n_local);
     asleep_.resize(n);
-    mat_.resize(n);
     wake_.resize(n_local);
     for (unsigned int k = 0; k < n; ++k)
       {
@@ -860,10 +872,6 @@ namespace vofdem
             w_[k]           = Vector3({g[6], g[7], g[8]});
             asleep_[k]      = sleeping && g[9] >= sleep_time;
           }
-        // constant between rebuilds, also for ghosts
-        r_[k]   = 0.5 * props[diameter];
-        m_[k]   = rho * M_PI * 8 * r_[k] * r_[k] * r_[k] / 6;
-        mat_[k] = static_cast<unsigned int>(props[material_slot]);
         if (k < n_local)
           {
             // gravity, and the force of the fluid when the coupling set one
@@ -1167,9 +1175,10 @@ namespace vofdem
     dt_step          = dt;
     const double rho = material.density;
     // Half a step of velocity Verlet for the velocities of one grain.
-    const auto kick = [&](const ArrayView<double> &props) {
-      const double d = props[diameter];
-      const double m = rho * M_PI * d * d * d / 6;
+    // (m_ and r_ from the last rebuild: m_ has the same bits as rho pi d^3 / 6)
+    const auto kick = [&](const unsigned int k, const ArrayView<double> &props) {
+      const double m = m_[k];
+      const double d = 2 * r_[k];
       const double I = 0.1 * m * d * d;
       // with the coupling's virtual mass, the fluid carried along adds to the inertia
       const double m_translation =
@@ -1189,7 +1198,7 @@ namespace vofdem
           const auto props = grains[k]->get_properties();
           if (sleeping && props[quiet] >= sleep_time)
             continue; // asleep: it stays where it is
-          kick(props);
+          kick(k, props);
           Vector3 x = to3<dim>(grains[k]->get_location());
           for (unsigned int c = 0; c < 3; ++c)
             x[c] += dt * props[velocity + c];
@@ -1213,7 +1222,7 @@ namespace vofdem
     TimerOutput::Scope scope(context.timer, "dem: integration");
     if (!sleeping)
       for (unsigned int k = 0; k < n_local; ++k)
-        kick(grains[k]->get_properties());
+        kick(k, grains[k]->get_properties());
     else
       {
         const double g = gravity.norm();
@@ -1235,7 +1244,7 @@ namespace vofdem
                   props[force + c] = props[torque + c] = 0;
                 continue;
               }
-            kick(props);
+            kick(k, props);
             // Quiet long enough? Then it falls asleep at rest.
             const double  r = 0.5 * props[diameter];
             const double  m = rho * M_PI * 8 * r * r * r / 6;
@@ -1441,26 +1450,34 @@ namespace vofdem
   void
   DEMSolver<dim>::add_statistics(Statistics &statistics)
   {
-    // rotational energy, then the grains' velocity sums
-    std::vector<ExactSum> sums(4);
-    const double          rho = material.density;
+    // rotational energy, then the grains' velocity components
+    const double rho    = material.density;
+    double      *energy = nullptr;
+    double      *velocities[3];
+    statistic_sums.terms(0).resize(n_local);
+    energy = statistic_sums.terms(0).data();
+    for (unsigned int c = 0; c < 3; ++c)
+      {
+        statistic_sums.terms(1 + c).resize(n_local);
+        velocities[c] = statistic_sums.terms(1 + c).data();
+      }
     for (unsigned int k = 0; k < n_local; ++k)
       {
         const auto    props = grains[k]->get_properties();
         const double  d     = props[diameter];
-        const double  I     = 0.1 * rho * M_PI * d * d * d / 6 * d * d;
         const Vector3 w     = slot(props, omega);
-        sums[0] += 0.5 * I * (w * w);
+        const double  I     = 0.1 * rho * M_PI * d * d * d / 6 * d * d;
+        energy[k]           = 0.5 * I * (w * w);
         for (unsigned int c = 0; c < 3; ++c)
-          sums[1 + c] += props[velocity + c];
+          velocities[c][k] = props[velocity + c];
       }
-    ExactSum::reduce(sums, context.mpi_communicator);
+    statistic_sums.reduce(context.mpi_communicator);
     const auto n_grains = particles.handler().n_global_particles();
     for (unsigned int c = 0; c < 3; ++c)
       statistics.add(std::string("mean_particle_velocity_") + "xyz"[c],
-                     n_grains > 0 ? sums[1 + c].value() / n_grains : 0.);
+                     n_grains > 0 ? statistic_sums.value(1 + c) / n_grains : 0.);
     statistics.add_integer("contacts", Utilities::MPI::sum(n_contacts, context.mpi_communicator));
-    statistics.add("particle_rotational_energy", sums[0].value());
+    statistics.add("particle_rotational_energy", statistic_sums.value(0));
     statistics.add("max_overlap", Utilities::MPI::max(max_overlap, context.mpi_communicator));
     statistics.add_integer("dem_list_rebuilds", n_rebuilds);
     statistics.add_integer("sleeping", Utilities::MPI::sum(n_asleep, context.mpi_communicator));

@@ -1130,31 +1130,43 @@ namespace vofdem
   void
   ParticleSystem<dim>::add_statistics(Statistics &statistics)
   {
-    const MPI_Comm        comm = context.mpi_communicator;
-    const double          pi   = numbers::PI;
-    std::vector<ExactSum> sums(1 + dim);
+    const MPI_Comm     comm      = context.mpi_communicator;
+    const unsigned int n_local   = particle_handler.n_locally_owned_particles();
+    double            *energy    = nullptr;
+    double            *centre[3] = {nullptr, nullptr, nullptr};
+    statistic_sums.terms(0).resize(n_local);
+    energy = statistic_sums.terms(0).data();
+    for (unsigned int c = 0; c < dim; ++c)
+      {
+        statistic_sums.terms(1 + c).resize(n_local);
+        centre[c] = statistic_sums.terms(1 + c).data();
+      }
+    unsigned int k = 0;
     for (const auto &particle : particle_handler)
       {
         const auto   props = particle.get_properties();
         const double d     = props[diameter_index];
-        const double mass  = density * pi * d * d * d / 6.;
         double       v2    = 0;
         for (unsigned int c = 0; c < dim; ++c)
           v2 += props[velocity_index + c] * props[velocity_index + c];
-        sums[0] += 0.5 * mass * v2;
+        const double mass   = density * numbers::PI * d * d * d / 6.;
+        energy[k]           = 0.5 * mass * v2;
+        const Point<dim> &x = particle.get_location();
         for (unsigned int c = 0; c < dim; ++c)
-          sums[1 + c] += particle.get_location()[c];
+          centre[c][k] = x[c];
+        ++k;
       }
-    ExactSum::reduce(sums, comm);
+    AssertDimension(k, n_local);
+    statistic_sums.reduce(comm);
     const unsigned long long n = particle_handler.n_global_particles();
     statistics.add_integer("particles", n);
     statistics.add_integer("particles_removed", n_removed_total);
     statistics.add_integer("particles_reinserted", n_reinserted);
-    statistics.add("particle_kinetic_energy", sums[0].value());
+    statistics.add("particle_kinetic_energy", statistic_sums.value(0));
     const char *axis = "xyz";
     for (unsigned int c = 0; c < dim; ++c)
       statistics.add(std::string("particle_centroid_") + axis[c],
-                     n > 0 ? sums[1 + c].value() / n : 0.);
+                     n > 0 ? statistic_sums.value(1 + c) / n : 0.);
   }
 
 

@@ -9,6 +9,7 @@
 
 #include <deal.II/particles/particle_iterator.h>
 
+#include <vofdem/core/grid_sum.h>
 #include <vofdem/core/physics.h>
 #include <vofdem/dem/contact_laws.h>
 
@@ -260,5 +261,8 @@ namespace vofdem
     double             max_overlap = 0;
     unsigned long long n_rebuilds  = 0;
     unsigned long long n_asleep    = 0;
+
+    // the terms of the statistics sums: rotational energy, then the velocity components
+    GridSums statistic_sums{4};
   };
 } // namespace vofdem

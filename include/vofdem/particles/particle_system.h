@@ -9,6 +9,7 @@
 
 #include <deal.II/particles/particle_handler.h>
 
+#include <vofdem/core/grid_sum.h>
 #include <vofdem/core/physics.h>
 #include <vofdem/core/pvd_record.h>
 #include <vofdem/particles/property_layout.h>
@@ -298,5 +299,8 @@ namespace vofdem
     double                                             minimum_cell_size = 0;
 
     PvdRecord pvd;
+
+    // the terms of the statistics sums: kinetic energy, then the coordinates
+    GridSums statistic_sums{1 + dim};
   };
 } // namespace vofdem

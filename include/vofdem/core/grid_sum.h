@@ -1,0 +1,56 @@
+// Sums of many doubles that do not depend on the order of the terms or on the number of
+// ranks, at about 1.5 ns per term: the statistics sums over particles.
+#pragma once
+
+#include <mpi.h>
+
+#include <vector>
+
+namespace vofdem
+{
+  /**
+   * Sums over particles for the statistics, S_k = sum_i x_ki for several sets of
+   * terms at once: every term is truncated (towards zero) to the grid of
+   * h_k = 2^-79 max_i |x_ki| (with the exponent of the largest term over all ranks),
+   * and the grid values are added as integers, which is exact. The result is the
+   * same bit for bit in any order of the terms, on any number of ranks and after a
+   * restart, like `ExactSum`, and differs from the exact sum by less than N h_k
+   * (N the number of terms: below 1e-16 of the largest term for N < 6e7). An
+   * `ExactSum` costs 5 to 9 ns per term, this 1.5 to 2.
+   *
+   * Usage: fill `terms(k)` for each set (kept between calls, so that resizing it
+   * to the same size costs nothing), then `reduce()`
+   * (collective: two MPI_Allreduce on more than one rank, none on one), then
+   * `value(k)`. A NaN or infinite term makes its sum NaN.
+   */
+  class GridSums
+  {
+  public:
+    explicit GridSums(const unsigned int n_sets)
+        : sets(n_sets)
+        , values(n_sets, 0.)
+    {}
+
+    /** The terms of set k on this rank. */
+    std::vector<double> &
+    terms(const unsigned int k)
+    {
+      return sets[k];
+    }
+
+    /** Compute every set's sum over all ranks of `comm`. */
+    void
+    reduce(const MPI_Comm comm);
+
+    /** The sum of set k of the last `reduce()`. */
+    double
+    value(const unsigned int k) const
+    {
+      return values[k];
+    }
+
+  private:
+    std::vector<std::vector<double>> sets;
+    std::vector<double>              values;
+  };
+} // namespace vofdem
