@@ -58,7 +58,7 @@ namespace vofdem
     }
 
     Vector3
-    slot(const ArrayView<const double> &props, const unsigned int first)
+    slot(const double *props, const unsigned int first)
     {
       return Vector3({props[first], props[first + 1], props[first + 2]});
     }
@@ -703,6 +703,18 @@ namespace vofdem
       }
     for (auto it = handler.begin_ghost(); it != handler.end_ghost(); ++it)
       grains.push_back(it);
+    // Where each grain's properties and location are in deal.II's property pool,
+    // valid until the pool next changes (particles added, removed or sorted, which
+    // happens only in a rebuild or a mesh change, both of which come back here):
+    // the loops of a step then do not walk the particle iterators.
+    properties_of.resize(grains.size());
+    location_of.resize(grains.size());
+    for (unsigned int k = 0; k < grains.size(); ++k)
+      {
+        properties_of[k] = grains[k]->get_properties().data();
+        // (ParticleAccessor::set_location() of deal.II 9.4 writes this same Point)
+        location_of[k] = const_cast<Point<dim> *>(&grains[k]->get_location());
+      }
     setup_ghost_exchange();
 
     // Radius, mass and material of every grain the rank sees: constant until the next rebuild.
@@ -855,10 +867,10 @@ namespace vofdem
     wake_.resize(n_local);
     for (unsigned int k = 0; k < n; ++k)
       {
-        const auto props = grains[k]->get_properties();
+        const double *props = properties_of[k];
         if (k < n_local)
           {
-            x_[k]      = to3<dim>(grains[k]->get_location());
+            x_[k]      = to3<dim>(*location_of[k]);
             v_[k]      = slot(props, velocity);
             w_[k]      = slot(props, omega);
             asleep_[k] = sleeping && props[quiet] >= sleep_time;
@@ -1009,7 +1021,7 @@ namespace vofdem
 
     for (unsigned int k = 0; k < n_local; ++k)
       {
-        const auto props = grains[k]->get_properties();
+        double *props = properties_of[k];
         for (unsigned int c = 0; c < 3; ++c)
           {
             props[force + c]  = f_[k][c];
@@ -1041,8 +1053,8 @@ namespace vofdem
   void
   DEMSolver<dim>::pack_ghost_values(const unsigned int k, double *out) const
   {
-    const auto    props = grains[k]->get_properties();
-    const Vector3 x     = to3<dim>(grains[k]->get_location());
+    const double *props = properties_of[k];
+    const Vector3 x     = to3<dim>(*location_of[k]);
     for (unsigned int c = 0; c < 3; ++c)
       {
         out[c]     = x[c];
@@ -1176,7 +1188,7 @@ namespace vofdem
     const double rho = material.density;
     // Half a step of velocity Verlet for the velocities of one grain.
     // (m_ and r_ from the last rebuild: m_ has the same bits as rho pi d^3 / 6)
-    const auto kick = [&](const unsigned int k, const ArrayView<double> &props) {
+    const auto kick = [&](const unsigned int k, double *props) {
       const double m = m_[k];
       const double d = 2 * r_[k];
       const double I = 0.1 * m * d * d;
@@ -1195,14 +1207,15 @@ namespace vofdem
       TimerOutput::Scope scope(context.timer, "dem: integration");
       for (unsigned int k = 0; k < n_local; ++k)
         {
-          const auto props = grains[k]->get_properties();
+          double *props = properties_of[k];
           if (sleeping && props[quiet] >= sleep_time)
             continue; // asleep: it stays where it is
           kick(k, props);
-          Vector3 x = to3<dim>(grains[k]->get_location());
+          Point<dim> &location = *location_of[k];
+          Vector3     x        = to3<dim>(location);
           for (unsigned int c = 0; c < 3; ++c)
             x[c] += dt * props[velocity + c];
-          grains[k]->set_location(from3<dim>(x));
+          location = from3<dim>(x);
           max_move = std::max(max_move, (x - position_at_rebuild[k]).norm_square());
         }
     }
@@ -1222,14 +1235,14 @@ namespace vofdem
     TimerOutput::Scope scope(context.timer, "dem: integration");
     if (!sleeping)
       for (unsigned int k = 0; k < n_local; ++k)
-        kick(k, grains[k]->get_properties());
+        kick(k, properties_of[k]);
     else
       {
         const double g = gravity.norm();
         n_asleep       = 0;
         for (unsigned int k = 0; k < n_local; ++k)
           {
-            const auto props = grains[k]->get_properties();
+            double *props = properties_of[k];
             if (props[quiet] >= sleep_time)
               {
                 if (!wake_[k])
@@ -1269,7 +1282,7 @@ namespace vofdem
         double energy = 0;
         for (unsigned int k = 0; k < n_local; ++k)
           {
-            const auto    props = grains[k]->get_properties();
+            const double *props = properties_of[k];
             const double  d     = props[diameter];
             const double  m     = rho * M_PI * d * d * d / 6;
             const Vector3 v = slot(props, velocity), w = slot(props, omega);
@@ -1463,7 +1476,7 @@ namespace vofdem
       }
     for (unsigned int k = 0; k < n_local; ++k)
       {
-        const auto    props = grains[k]->get_properties();
+        const double *props = properties_of[k];
         const double  d     = props[diameter];
         const Vector3 w     = slot(props, omega);
         const double  I     = 0.1 * rho * M_PI * d * d * d / 6 * d * d;

@@ -213,11 +213,14 @@ namespace vofdem
     // the grains this rank sees: locally owned first, then ghosts
     std::vector<dealii::Particles::ParticleIterator<dim>> grains;
     unsigned int                                          n_local = 0;
-    std::vector<DEM::Vector3>                             position_at_rebuild;
-    std::vector<Pair>                                     pairs;
-    std::vector<Wall>                                     walls;
-    std::vector<WallContact>                              wall_contacts;
-    bool                                                  needs_rebuild = true;
+    // each grain's properties and location in the property pool (set by rebuild())
+    std::vector<double *>             properties_of;
+    std::vector<dealii::Point<dim> *> location_of;
+    std::vector<DEM::Vector3>         position_at_rebuild;
+    std::vector<Pair>                 pairs;
+    std::vector<Wall>                 walls;
+    std::vector<WallContact>          wall_contacts;
+    bool                              needs_rebuild = true;
     /** Ids of the locally owned grains at the last rebuild, sorted (MPI history hand-over). */
     std::vector<dealii::types::particle_index> local_ids;
     bool                                       hand_over_to_all = false;
