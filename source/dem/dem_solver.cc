@@ -104,6 +104,8 @@ namespace vofdem
     void
     collect_histories(const PairList &pairs, const WallList &wall_contacts, Histories &h)
     {
+      // (most listed pairs touch in a packed bed: no rehashing while they are added)
+      h.grains.reserve(h.grains.size() + pairs.size() / 2);
       for (const auto &p : pairs)
         if (p.history.norm_square() > 0)
           h.grains[pair_key(p.id_i, p.id_j)] = as_array(p.id_i < p.id_j ? p.history : -p.history);
@@ -1002,7 +1004,7 @@ namespace vofdem
         const double             arm = r_[i] - overlap;
         const Vector3            u   = v_[i] + cross_product_3d(arm * w_[i], n);
         const DEM::MaterialPair &wp = wall.friction ? wall_pairs[mat_[i]] : symmetry_pairs[mat_[i]];
-        const DEM::ContactForce f = DEM::contact_force(Law::coefficients(wp, r_[i], m_[i], overlap),
+        const DEM::ContactForce  f  = DEM::contact_force(coefficients(wp, r_[i], m_[i], overlap),
                                                        wp,
                                                        r_[i],
                                                        n,
