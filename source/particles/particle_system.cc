@@ -1130,18 +1130,15 @@ namespace vofdem
   void
   ParticleSystem<dim>::add_statistics(Statistics &statistics)
   {
-    const MPI_Comm     comm      = context.mpi_communicator;
-    const unsigned int n_local   = particle_handler.n_locally_owned_particles();
-    double            *energy    = nullptr;
-    double            *centre[3] = {nullptr, nullptr, nullptr};
-    statistic_sums.terms(0).resize(n_local);
-    energy = statistic_sums.terms(0).data();
+    const MPI_Comm       comm   = context.mpi_communicator;
+    std::vector<double> &energy = statistic_sums.terms(0);
+    std::vector<double> *centre[3];
+    energy.clear(); // (keeps the memory: no allocation from step to step)
     for (unsigned int c = 0; c < dim; ++c)
       {
-        statistic_sums.terms(1 + c).resize(n_local);
-        centre[c] = statistic_sums.terms(1 + c).data();
+        centre[c] = &statistic_sums.terms(1 + c);
+        centre[c]->clear();
       }
-    unsigned int k = 0;
     for (const auto &particle : particle_handler)
       {
         const auto   props = particle.get_properties();
@@ -1149,14 +1146,12 @@ namespace vofdem
         double       v2    = 0;
         for (unsigned int c = 0; c < dim; ++c)
           v2 += props[velocity_index + c] * props[velocity_index + c];
-        const double mass   = density * numbers::PI * d * d * d / 6.;
-        energy[k]           = 0.5 * mass * v2;
+        const double mass = density * numbers::PI * d * d * d / 6.;
+        energy.push_back(0.5 * mass * v2);
         const Point<dim> &x = particle.get_location();
         for (unsigned int c = 0; c < dim; ++c)
-          centre[c][k] = x[c];
-        ++k;
+          centre[c]->push_back(x[c]);
       }
-    AssertDimension(k, n_local);
     statistic_sums.reduce(comm);
     const unsigned long long n = particle_handler.n_global_particles();
     statistics.add_integer("particles", n);
