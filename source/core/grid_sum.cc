@@ -2,6 +2,7 @@
 #include <vofdem/core/grid_sum.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -78,7 +79,9 @@ namespace vofdem
       MPI_Allreduce(MPI_IN_PLACE, largest.data(), n_sets, MPI_DOUBLE, MPI_MAX, comm);
 
     std::vector<std::int64_t> partial(2 * n_sets, 0);
-    std::vector<int>          scale_exponent(n_sets, 0);
+    // The scale 2^s of each set as two factors 2^s1 2^s2, so that neither
+    // overflows (s reaches 1154 for subnormal terms).
+    std::vector<std::array<int, 2>> scale(n_sets, {{0, 0}});
     for (unsigned int k = 0; k < n_sets; ++k)
       {
         if (largest[k] == 0 || !std::isfinite(largest[k]))
@@ -86,11 +89,10 @@ namespace vofdem
         // largest = f 2^e with f in [0.5, 1): scaled below 2^top_bit
         int e;
         std::frexp(largest[k], &e);
-        scale_exponent[k] = top_bit - e;
-        // two factors, so that neither overflows (the scale reaches 2^1154 for
-        // subnormal terms)
-        const int     s1 = scale_exponent[k] / 2, s2 = scale_exponent[k] - s1;
-        const Partial p    = grid_sum(sets[k], std::ldexp(1., s1), std::ldexp(1., s2));
+        scale[k][0] = (top_bit - e) / 2;
+        scale[k][1] = top_bit - e - scale[k][0];
+        const Partial p =
+          grid_sum(sets[k], std::ldexp(1., scale[k][0]), std::ldexp(1., scale[k][1]));
         partial[2 * k]     = p.high;
         partial[2 * k + 1] = p.low;
       }
@@ -107,10 +109,9 @@ namespace vofdem
           {
             // high 2^50 + low (each exact in a double for fewer than 2^23 terms:
             // then one rounding), then powers of two
-            const int    s1 = scale_exponent[k] / 2, s2 = scale_exponent[k] - s1;
             const double scaled = static_cast<double>(partial[2 * k]) * 0x1p50 +
                                   static_cast<double>(partial[2 * k + 1]);
-            values[k] = (scaled * std::ldexp(1., -s1)) * std::ldexp(1., -s2);
+            values[k] = (scaled * std::ldexp(1., -scale[k][0])) * std::ldexp(1., -scale[k][1]);
           }
       }
   }

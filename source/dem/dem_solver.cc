@@ -720,6 +720,7 @@ namespace vofdem
     setup_ghost_exchange();
 
     // Radius, mass and material of every grain the rank sees: constant until the next rebuild.
+    double d_max = 0;
     {
       const double rho = material.density;
       r_.resize(grains.size());
@@ -727,20 +728,18 @@ namespace vofdem
       mat_.resize(grains.size());
       for (unsigned int k = 0; k < grains.size(); ++k)
         {
-          const auto props = grains[k]->get_properties();
-          r_[k]            = 0.5 * props[diameter];
-          m_[k]            = rho * M_PI * 8 * r_[k] * r_[k] * r_[k] / 6;
-          mat_[k]          = static_cast<unsigned int>(props[material_slot]);
+          const double *props = properties_of[k];
+          r_[k]               = 0.5 * props[diameter];
+          m_[k]               = rho * M_PI * 8 * r_[k] * r_[k] * r_[k] / 6;
+          mat_[k]             = static_cast<unsigned int>(props[material_slot]);
+          d_max               = std::max(d_max, props[diameter]);
         }
     }
+    d_max = Utilities::MPI::max(d_max, context.mpi_communicator);
 
     position_at_rebuild.resize(n_local);
-    double d_max = 0;
-    for (unsigned int k = 0; k < grains.size(); ++k)
-      d_max = std::max(d_max, grains[k]->get_properties()[diameter]);
-    d_max = Utilities::MPI::max(d_max, context.mpi_communicator);
     for (unsigned int k = 0; k < n_local; ++k)
-      position_at_rebuild[k] = to3<dim>(grains[k]->get_location());
+      position_at_rebuild[k] = to3<dim>(*location_of[k]);
 
     // Bins of d_max + skin over the grains this rank sees.
     const double bin = d_max + skin;
@@ -753,7 +752,7 @@ namespace vofdem
     std::vector<Vector3> x(grains.size());
     for (unsigned int k = 0; k < grains.size(); ++k)
       {
-        x[k] = to3<dim>(grains[k]->get_location());
+        x[k] = to3<dim>(*location_of[k]);
         for (unsigned int d = 0; d < 3; ++d)
           {
             lo[d] = std::min(lo[d], x[k][d]);
@@ -1186,8 +1185,7 @@ namespace vofdem
   void
   DEMSolver<dim>::step(const double dt)
   {
-    dt_step          = dt;
-    const double rho = material.density;
+    dt_step = dt;
     // Half a step of velocity Verlet for the velocities of one grain.
     // (m_ and r_ from the last rebuild: m_ has the same bits as rho pi d^3 / 6)
     const auto kick = [&](const unsigned int k, double *props) {
@@ -1261,8 +1259,7 @@ namespace vofdem
               }
             kick(k, props);
             // Quiet long enough? Then it falls asleep at rest.
-            const double  r = 0.5 * props[diameter];
-            const double  m = rho * M_PI * 8 * r * r * r / 6;
+            const double  r = r_[k], m = m_[k];
             const Vector3 v = slot(props, velocity), w = slot(props, omega);
             const Vector3 f  = slot(props, force);
             const double  v2 = sleep_velocity * sleep_velocity;
@@ -1284,9 +1281,9 @@ namespace vofdem
         double energy = 0;
         for (unsigned int k = 0; k < n_local; ++k)
           {
+            // (m_ has the bits of rho pi d^3 / 6, and d = 2 r_ exactly)
             const double *props = properties_of[k];
-            const double  d     = props[diameter];
-            const double  m     = rho * M_PI * d * d * d / 6;
+            const double  d = 2 * r_[k], m = m_[k];
             const Vector3 v = slot(props, velocity), w = slot(props, omega);
             energy += 0.5 * m * (v * v) + 0.05 * m * d * d * (w * w);
           }
