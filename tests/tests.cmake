@@ -65,6 +65,11 @@ vofdem_scene_test(scenes/dem_settle PRM scenes/dem_settle.prm RANKS 2 OUTPUT sce
   IGNORE "wall_time,cells,dofs" EVERY 250)
 vofdem_restart_test(scenes/dem_restart_np1 PRM scenes/dem_restart.prm RANKS 1 SPLIT_STEP 2000)
 vofdem_restart_test(scenes/dem_restart_np2 PRM scenes/dem_restart.prm RANKS 2 SPLIT_STEP 2000)
+# The shipped 5 000-grain scene on 2 ranks, split between two load-balancing checks (step
+# 100 repartitions by `Maximum imbalance`): the resumed run must keep the partition's state
+# (its `partition_imbalance` column and the threshold of the next check) bit for bit.
+vofdem_restart_test(scenes/dem_settle_5k_restart_np2 PRM scenes/dem-settle-5k-restart.prm RANKS 2
+  SPLIT_STEP 150)
 vofdem_scene_test(scenes/dem_settle_5k_shipped PRM scenes/dem-settle-5k.prm RANKS 2
   OUTPUT scenes/dem-settle-5k.output IGNORE "wall_time,cells,dofs" EVERY 20)
 vofdem_scene_test(scenes/dem_settle_shipped PRM scenes/dem-settle.prm

@@ -22,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -84,6 +85,13 @@ namespace vofdem
                       Patterns::Integer(0),
                       "Repartition the mesh among the MPI ranks every this many steps "
                       "(0: only when the mesh is adapted).");
+    prm.declare_entry("Maximum imbalance",
+                      "0",
+                      Patterns::Double(0),
+                      "0: repartition at every `Frequency`-th step. More: check there, and "
+                      "repartition only if the heaviest rank's weight exceeds the mean over "
+                      "the ranks by more than this fraction (e.g. 0.05), so that a check "
+                      "every few hundred steps follows moving grains at little cost.");
     prm.declare_entry("Cell weight",
                       "100",
                       Patterns::Integer(1),
@@ -92,6 +100,13 @@ namespace vofdem
                       "10",
                       Patterns::Integer(0),
                       "Work of a particle in a cell, relative to `Cell weight`.");
+    prm.declare_entry("Contact weight",
+                      "0",
+                      Patterns::Integer(0),
+                      "Work of a grain contact in a cell, relative to `Cell weight`: each "
+                      "touching pair counts once for each of its grains, a wall contact once "
+                      "(the DEM's count at the mesh change). 0: the partition weighs cells and "
+                      "particles only.");
     prm.leave_subsection();
     prm.enter_subsection("Mesh");
     prm.declare_entry("Mapping degree",
@@ -129,6 +144,8 @@ namespace vofdem
     load_balance_frequency = prm.get_integer("Frequency");
     cell_weight            = prm.get_integer("Cell weight");
     particle_weight        = prm.get_integer("Particle weight");
+    contact_weight         = prm.get_integer("Contact weight");
+    maximum_imbalance      = prm.get_double("Maximum imbalance");
     prm.leave_subsection();
     prm.enter_subsection("Mesh");
     mapping_degree = prm.get_integer("Mapping degree");
@@ -307,8 +324,7 @@ namespace vofdem
         triangulation.signals.weight.connect(
           [this](const typename Triangulation<dim>::cell_iterator &cell,
                  const typename Triangulation<dim>::CellStatus     status) -> unsigned int {
-            return cell_weight +
-                   particle_weight * particles->n_particles_in_cell_or_children(cell, status);
+            return partition_weight(cell, status);
           });
       }
 
@@ -327,6 +343,8 @@ namespace vofdem
   Simulation<dim>::change_mesh(const bool refine)
   {
     TimerOutput::Scope scope(timer, refine ? "mesh adaptation" : "repartition");
+    if (particles)
+      particles->update_cell_work(); // for `Contact weight`
     for (auto *p : physics)
       p->prepare_for_mesh_change();
     if (refine)
@@ -355,11 +373,63 @@ namespace vofdem
 
 
   template <int dim>
-  bool
-  Simulation<dim>::load_balancing_due() const
+  unsigned int
+  Simulation<dim>::partition_weight(const typename Triangulation<dim>::cell_iterator &cell,
+                                    const typename Triangulation<dim>::CellStatus     status) const
   {
-    return Utilities::MPI::n_mpi_processes(mpi_communicator) > 1 && load_balance_frequency > 0 &&
-           time.step % load_balance_frequency == 0;
+    // step-68's weight, with the grains' contacts (the DEM's count) as extra work
+    return cell_weight +
+           (particles ? particle_weight * particles->n_particles_in_cell_or_children(cell, status) +
+                          contact_weight * particles->cell_work_in_cell_or_children(cell, status) :
+                        0);
+  }
+
+
+
+  template <int dim>
+  double
+  Simulation<dim>::imbalance()
+  {
+    // The heaviest rank's weight over the mean, minus 1 (the partition's own
+    // weights; one collective).
+    if (particles)
+      particles->update_cell_work();
+    double local = 0;
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        local += partition_weight(cell, Triangulation<dim>::CELL_PERSIST);
+    const auto w = Utilities::MPI::min_max_avg(local, mpi_communicator);
+    return w.avg > 0 ? w.max / w.avg - 1 : 0.;
+  }
+
+
+
+  template <int dim>
+  void
+  Simulation<dim>::repartition_by_weight()
+  {
+    change_mesh(false);
+    if (maximum_imbalance > 0)
+      measured_imbalance = imbalance_after_partition = imbalance();
+  }
+
+
+
+  template <int dim>
+  bool
+  Simulation<dim>::load_balancing_due()
+  {
+    if (Utilities::MPI::n_mpi_processes(mpi_communicator) == 1 || load_balance_frequency == 0 ||
+        time.step % load_balance_frequency != 0)
+      return false;
+    if (maximum_imbalance == 0)
+      return true;
+    // Beyond the threshold, and by the threshold beyond what the last partition
+    // reached (the cells are the partition's grain: a rest it cannot remove must
+    // not repartition at every check).
+    measured_imbalance = imbalance();
+    return measured_imbalance > maximum_imbalance &&
+           measured_imbalance > imbalance_after_partition + maximum_imbalance;
   }
 
 
@@ -378,6 +448,8 @@ namespace vofdem
     for (const auto *p : physics)
       n_dofs += p->n_dofs();
     statistics.add_integer("dofs", n_dofs);
+    if (maximum_imbalance > 0)
+      statistics.add("partition_imbalance", measured_imbalance);
     for (auto *p : physics)
       p->add_statistics(statistics);
     const std::string bad = statistics.first_non_finite();
@@ -474,6 +546,11 @@ namespace vofdem
     std::map<std::string, std::string> states;
     for (const auto *p : physics)
       states[p->name()] = p->save_state();
+    {
+      std::ostringstream balance;
+      balance << std::hexfloat << imbalance_after_partition << ' ' << measured_imbalance;
+      states["(load balancing)"] = balance.str();
+    }
     if (root)
       {
         std::ofstream                 file(dir / "metadata");
@@ -496,6 +573,11 @@ namespace vofdem
       }
     last_checkpoint_wall = wall_time();
     last_checkpoint_step = time.step;
+    // deal.II 9.4's load() partitions the cells evenly, not as they were saved: with
+    // `Maximum imbalance` a run repartitions at each checkpoint, as a run resumed
+    // from it does after loading, so that both continue on the same partition.
+    if (maximum_imbalance > 0 && Utilities::MPI::n_mpi_processes(mpi_communicator) > 1)
+      repartition_by_weight();
   }
 
 
@@ -530,6 +612,15 @@ namespace vofdem
             << std::endl;
     triangulation.load((dir / "triangulation").string());
 
+    if (const auto b = states.find("(load balancing)"); b != states.end())
+      {
+        std::istringstream balance(b->second);
+        std::string        after, measured;
+        balance >> after >> measured;
+        imbalance_after_partition = std::strtod(after.c_str(), nullptr); // (hexfloat)
+        measured_imbalance        = std::strtod(measured.c_str(), nullptr);
+        states.erase(b);
+      }
     check_input(states.size() == physics.size(),
                 "Resume: the checkpoint holds " + std::to_string(states.size()) +
                   " physics, the scene has " + std::to_string(physics.size()) +
@@ -545,7 +636,9 @@ namespace vofdem
       p->deserialize();
     // On another number of ranks the loaded partition only balances cells:
     // balance the particle load too.
-    if (n_ranks != n_now)
+    if (maximum_imbalance > 0 && n_now > 1)
+      repartition_by_weight(); // as the run that wrote the checkpoint did after it
+    else if (n_ranks != n_now)
       change_mesh(false);
     last_checkpoint_step = time.step;
     resumed_step         = time.step;
@@ -667,7 +760,7 @@ namespace vofdem
         if (adaptivity.due(time.step))
           adapt_mesh();
         else if (load_balancing_due())
-          change_mesh(false);
+          repartition_by_weight();
 
         add_statistics_row();
         if (output.frequency > 0 && time.step % output.frequency == 0)

@@ -270,6 +270,9 @@ namespace vofdem
     torque        = particles.layout().add("torque", 3, true);
     quiet         = particles.layout().add("quiet_time", 1, false);
     material_slot = particles.layout().add("material", 1, false);
+    particles.set_cell_work_function([this](std::vector<unsigned int> &work) {
+      count_contacts_per_cell(work);
+    });
   }
 
 
@@ -717,7 +720,6 @@ namespace vofdem
         // (ParticleAccessor::set_location() of deal.II 9.4 writes this same Point)
         location_of[k] = const_cast<Point<dim> *>(&grains[k]->get_location());
       }
-    setup_ghost_exchange();
 
     // Radius, mass and material of every grain the rank sees: constant until the next rebuild.
     double d_max = 0;
@@ -827,6 +829,8 @@ namespace vofdem
               wall_contacts.push_back(c);
             }
       }
+    // (after the pair list: only the ghosts in a pair need their state each step)
+    setup_ghost_exchange();
     needs_rebuild = false;
     ++n_rebuilds;
   }
@@ -1071,14 +1075,23 @@ namespace vofdem
   void
   DEMSolver<dim>::setup_ghost_exchange()
   {
-    // The ghosts as the ParticleHandler just sent them, and who owns each.
+    // The ghosts as the ParticleHandler just sent them, and who owns each. Of the
+    // ghosts (every grain in the ghost cells, a layer one fluid cell thick) only
+    // those in a pair of the new list can touch a grain of this rank before the next
+    // rebuild: only they are asked for in each step.
     const unsigned int n_ghosts = grains.size() - n_local;
     ghost_state.resize(ghost_values * n_ghosts);
+    std::vector<char> in_a_pair(n_ghosts, 0);
+    for (const auto &p : pairs)
+      if (!p.j_local)
+        in_a_pair[p.j - n_local] = 1;
     std::map<unsigned int, std::vector<types::particle_index>> wanted;
     std::map<unsigned int, std::vector<unsigned int>>          slots;
     for (unsigned int k = n_local; k < grains.size(); ++k)
       {
         pack_ghost_values(k, &ghost_state[ghost_values * (k - n_local)]);
+        if (!in_a_pair[k - n_local])
+          continue;
         const unsigned int owner = grains[k]->get_surrounding_cell()->subdomain_id();
         wanted[owner].push_back(grains[k]->get_id());
         slots[owner].push_back(k);
@@ -1358,6 +1371,45 @@ namespace vofdem
           << ' ' << g[8] << ' ' << g[9] << ' ' << g[10] << '\n';
     out.close();
     std::rename((name + ".tmp").c_str(), name.c_str());
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::count_contacts_per_cell(std::vector<unsigned int> &work) const
+  {
+    // The work of a grain grows with its contacts (a grain of a bed has about six,
+    // a falling one none): each touching pair counts once for each of its local
+    // grains, a wall contact once, at the present positions. Nothing if the lists
+    // are not of the present grains.
+    work.assign(context.triangulation.n_active_cells(), 0);
+    if (needs_rebuild)
+      return;
+    std::vector<unsigned int> cell_of(n_local);
+    for (unsigned int k = 0; k < n_local; ++k)
+      cell_of[k] = grains[k]->get_surrounding_cell()->active_cell_index();
+    // positions of now: the pool's for the local grains, the last ghost update's for
+    // the ghosts (every ghost in a pair has one)
+    const auto position = [this](const unsigned int k) {
+      if (k < n_local)
+        return to3<dim>(*location_of[k]);
+      const double *g = &ghost_state[ghost_values * (k - n_local)];
+      return Vector3({g[0], g[1], g[2]});
+    };
+    for (const auto &p : pairs)
+      {
+        const double reach = r_[p.i] + r_[p.j];
+        if ((position(p.j) - position(p.i)).norm_square() >= reach * reach)
+          continue;
+        ++work[cell_of[p.i]];
+        if (p.j_local)
+          ++work[cell_of[p.j]];
+      }
+    DEM::Vector3 inward;
+    for (const auto &c : wall_contacts)
+      if (walls[c.wall].distance(position(c.grain), inward) < r_[c.grain])
+        ++work[cell_of[c.grain]];
   }
 
 

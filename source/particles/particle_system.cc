@@ -1069,6 +1069,7 @@ namespace vofdem
   ParticleSystem<dim>::finish_mesh_change()
   {
     particle_handler.unpack_after_coarsening_and_refinement();
+    cell_work.clear(); // indexed by the cells of the old mesh
     update_bounding_boxes();
     check_count("mesh adaptation or repartition", expected_count);
   }
@@ -1205,6 +1206,54 @@ namespace vofdem
             for (const auto &child : cell->child_iterators())
               n += particle_handler.n_particles_in_cell(child);
             return n;
+          }
+        default:
+          return 0;
+      }
+  }
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::set_cell_work_function(std::function<void(std::vector<unsigned int> &)> f)
+  {
+    cell_work_function = std::move(f);
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::update_cell_work()
+  {
+    cell_work.clear();
+    if (cell_work_function)
+      cell_work_function(cell_work);
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  ParticleSystem<dim>::cell_work_in_cell_or_children(
+    const typename Triangulation<dim>::cell_iterator &cell,
+    const typename Triangulation<dim>::CellStatus     status) const
+  {
+    const auto of = [this](const typename Triangulation<dim>::cell_iterator &c) -> unsigned int {
+      return c->is_active() && c->active_cell_index() < cell_work.size() ?
+               cell_work[c->active_cell_index()] :
+               0;
+    };
+    switch (status)
+      {
+        case Triangulation<dim>::CELL_PERSIST:
+        case Triangulation<dim>::CELL_REFINE:
+          return of(cell);
+        case Triangulation<dim>::CELL_COARSEN:
+          {
+            unsigned int w = 0;
+            for (const auto &child : cell->child_iterators())
+              w += of(child);
+            return w;
           }
         default:
           return 0;

@@ -62,7 +62,17 @@ namespace vofdem
     void
     adapt_mesh();
     bool
-    load_balancing_due() const;
+    load_balancing_due();
+    /** Repartition by the weights; with `Maximum imbalance`, measure the result. */
+    void
+    repartition_by_weight();
+    /** The heaviest rank's partition weight over the mean, minus 1 (collective). */
+    double
+    imbalance();
+    /** The work of a cell for the partition (Load balancing weights). */
+    unsigned int
+    partition_weight(const typename dealii::Triangulation<dim>::cell_iterator &cell,
+                     const typename dealii::Triangulation<dim>::CellStatus     status) const;
     void
     add_statistics_row();
     void
@@ -90,6 +100,12 @@ namespace vofdem
     unsigned int                load_balance_frequency = 0;
     unsigned int                cell_weight            = 100;
     unsigned int                particle_weight        = 10;
+    unsigned int                contact_weight         = 0;
+    double                      maximum_imbalance      = 0;
+    /** imbalance() after the last repartition by `Maximum imbalance` (checkpointed). */
+    double imbalance_after_partition = 0;
+    /** The last imbalance() measured (column `partition_imbalance`; checkpointed). */
+    double measured_imbalance = 0;
 
     dealii::parallel::distributed::Triangulation<dim> triangulation;
     std::unique_ptr<dealii::MappingQ<dim>>            mapping;

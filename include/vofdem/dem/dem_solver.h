@@ -142,6 +142,10 @@ namespace vofdem
       DEM::Vector3                  history;
     };
 
+    /** The contacts of the local grains per active cell (the load-balancing work). */
+    void
+    count_contacts_per_cell(std::vector<unsigned int> &work) const;
+
     void
     find_walls();
 

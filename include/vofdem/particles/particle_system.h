@@ -117,6 +117,26 @@ namespace vofdem
       const typename dealii::Triangulation<dim>::cell_iterator &cell,
       const typename dealii::Triangulation<dim>::CellStatus     status) const;
 
+    /**
+     * Work of the grains per locally owned active cell beyond their number (the DEM's
+     * contacts), for the load-balancing weight: `f` fills a vector indexed by
+     * `active_cell_index()` (sized by it). Set once by the physics that knows the work.
+     */
+    void
+    set_cell_work_function(std::function<void(std::vector<unsigned int> &)> f);
+
+    /** Ask the function of set_cell_work_function() for the present work (before a check or a mesh
+     * change). */
+    void
+    update_cell_work();
+
+    /** The work of update_cell_work() in this cell (its children if it is coarsened); 0 without.
+     */
+    unsigned int
+    cell_work_in_cell_or_children(
+      const typename dealii::Triangulation<dim>::cell_iterator &cell,
+      const typename dealii::Triangulation<dim>::CellStatus     status) const;
+
     dealii::Particles::ParticleHandler<dim> &
     handler()
     {
@@ -295,8 +315,11 @@ namespace vofdem
     std::vector<std::vector<double>>                   stray_properties;
     std::vector<dealii::types::particle_index>         stray_ids;
     std::vector<std::vector<dealii::BoundingBox<dim>>> global_bounding_boxes;
-    unsigned long long                                 expected_count    = 0;
-    double                                             minimum_cell_size = 0;
+    unsigned long long                                 expected_count = 0;
+    /** See set_cell_work_function(). */
+    std::function<void(std::vector<unsigned int> &)> cell_work_function;
+    std::vector<unsigned int>                        cell_work;
+    double                                           minimum_cell_size = 0;
 
     PvdRecord pvd;
 
