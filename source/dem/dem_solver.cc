@@ -670,17 +670,27 @@ namespace vofdem
         for (unsigned int k = 0; k < n_local; ++k)
           now[k] = grains[k]->get_id();
         std::sort(now.begin(), now.end());
+        // the grains that were local at the last rebuild and are not now (few: those
+        // that crossed a partition boundary)
+        std::vector<types::particle_index> gone;
+        std::set_difference(local_ids.begin(),
+                            local_ids.end(),
+                            now.begin(),
+                            now.end(),
+                            std::back_inserter(gone));
         const auto left = [&](const types::particle_index id) {
-          return std::binary_search(local_ids.begin(), local_ids.end(), id) &&
-                 !std::binary_search(now.begin(), now.end(), id);
+          return std::binary_search(gone.begin(), gone.end(), id);
         };
         Histories leaving;
-        for (const auto &[key, h] : old.grains)
-          if (left(key & 0xffffffffu) || left(key >> 32))
-            leaving.grains.emplace(key, h);
-        for (const auto &[key, h] : old.walls)
-          if (left(key / 64))
-            leaving.walls.emplace(key, h);
+        if (!gone.empty())
+          {
+            for (const auto &[key, h] : old.grains)
+              if (left(key & 0xffffffffu) || left(key >> 32))
+                leaving.grains.emplace(key, h);
+            for (const auto &[key, h] : old.walls)
+              if (left(key / 64))
+                leaving.walls.emplace(key, h);
+          }
         // After a step only neighbours can receive grains; after a repartition
         // any rank can.
         std::map<unsigned int, Histories> outgoing;
@@ -751,10 +761,12 @@ namespace vofdem
         lo[d] = std::numeric_limits<double>::max();
         hi[d] = -lo[d];
       }
-    std::vector<Vector3> x(grains.size());
+    std::vector<Vector3>               x(grains.size());
+    std::vector<types::particle_index> id(grains.size());
     for (unsigned int k = 0; k < grains.size(); ++k)
       {
-        x[k] = to3<dim>(*location_of[k]);
+        id[k] = grains[k]->get_id();
+        x[k]  = to3<dim>(*location_of[k]);
         for (unsigned int d = 0; d < 3; ++d)
           {
             lo[d] = std::min(lo[d], x[k][d]);
@@ -788,7 +800,7 @@ namespace vofdem
     pairs.clear();
     for (unsigned int i = 0; i < n_local; ++i)
       {
-        const double r_i = 0.5 * grains[i]->get_properties()[diameter];
+        const double r_i = r_[i];
         const int    bx = bin_of(x[i], 0), by = bin_of(x[i], 1), bz = bin_of(x[i], 2);
         for (int kz = std::max(0, bz - 1); kz <= std::min<int>(n_bins[2] - 1, bz + 1); ++kz)
           for (int ky = std::max(0, by - 1); ky <= std::min<int>(n_bins[1] - 1, by + 1); ++ky)
@@ -801,11 +813,10 @@ namespace vofdem
                     const bool         local = j < n_local;
                     if (j == i || (local && j < i))
                       continue;
-                    const double r_j   = 0.5 * grains[j]->get_properties()[diameter];
-                    const double reach = r_i + r_j + skin;
+                    const double reach = r_i + r_[j] + skin;
                     if ((x[j] - x[i]).norm_square() > reach * reach)
                       continue;
-                    const auto a = grains[i]->get_id(), c = grains[j]->get_id();
+                    const auto a = id[i], c = id[j];
                     Pair       p{i, j, a, c, local, Vector3()};
                     const auto h = old.grains.find(pair_key(a, c));
                     if (h != old.grains.end())
@@ -818,11 +829,11 @@ namespace vofdem
     wall_contacts.clear();
     for (unsigned int i = 0; i < n_local; ++i)
       {
-        const double r_i = 0.5 * grains[i]->get_properties()[diameter];
+        const double r_i = r_[i];
         for (unsigned int w = 0; w < walls.size(); ++w)
           if (Vector3 n; walls[w].distance(x[i], n) < r_i + skin)
             {
-              WallContact c{i, w, grains[i]->get_id(), Vector3()};
+              WallContact c{i, w, id[i], Vector3()};
               const auto  h = old.walls.find(std::uint64_t(c.id) * 64 + w);
               if (h != old.walls.end())
                 c.history = as_vector(h->second);
