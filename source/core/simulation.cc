@@ -104,9 +104,10 @@ namespace vofdem
                       "0",
                       Patterns::Integer(0),
                       "Work of a grain contact in a cell, relative to `Cell weight`: each "
-                      "touching pair counts once for each of its grains, a wall contact once "
-                      "(the DEM's count at the mesh change). 0: the partition weighs cells and "
-                      "particles only.");
+                      "contact the rank computes counts twice, once for each grain of a pair "
+                      "of local grains, twice for the local grain of a pair with a ghost or "
+                      "of a wall contact (the DEM's count at the present positions). 0: the "
+                      "partition weighs cells and particles only.");
     prm.leave_subsection();
     prm.enter_subsection("Mesh");
     prm.declare_entry("Mapping degree",

@@ -1391,9 +1391,10 @@ namespace vofdem
   DEMSolver<dim>::count_contacts_per_cell(std::vector<unsigned int> &work) const
   {
     // The work of a grain grows with its contacts (a grain of a bed has about six,
-    // a falling one none): each touching pair counts once for each of its local
-    // grains, a wall contact once, at the present positions. Nothing if the lists
-    // are not of the present grains.
+    // a falling one none): at the present positions, each contact this rank computes
+    // counts 2, split between its grains: a pair of two local grains 1 to each, a
+    // pair with a ghost (computed on both ranks) and a wall contact 2 to the local
+    // grain. Nothing if the lists are not of the present grains.
     work.assign(context.triangulation.n_active_cells(), 0);
     if (needs_rebuild)
       return;
@@ -1414,13 +1415,12 @@ namespace vofdem
         if ((position(p.j) - position(p.i)).norm_square() >= reach * reach)
           continue;
         ++work[cell_of[p.i]];
-        if (p.j_local)
-          ++work[cell_of[p.j]];
+        ++work[p.j_local ? cell_of[p.j] : cell_of[p.i]];
       }
     DEM::Vector3 inward;
     for (const auto &c : wall_contacts)
       if (walls[c.wall].distance(position(c.grain), inward) < r_[c.grain])
-        ++work[cell_of[c.grain]];
+        work[cell_of[c.grain]] += 2;
   }
 
 
