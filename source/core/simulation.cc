@@ -368,7 +368,13 @@ namespace vofdem
       flagged = adaptivity.flag_cells(context());
     }
     if (flagged)
-      change_mesh(true);
+      {
+        change_mesh(true);
+        // the adapted mesh is partitioned by the weights too: the next check of
+        // `Maximum imbalance` compares with what this partition reached
+        if (maximum_imbalance > 0 && Utilities::MPI::n_mpi_processes(mpi_communicator) > 1)
+          measured_imbalance = imbalance_after_partition = imbalance();
+      }
   }
 
 
