@@ -64,3 +64,5 @@ vofdem_error_test(bad_input/dem_plane_malformed PRM bad_input/dem_plane_malforme
 vofdem_error_test(bad_input/coupling_slab_inverted PRM bad_input/coupling_slab_inverted.prm MESSAGE "`Measurement slab` in `subsection Coupling`" "z1 < z2")
 vofdem_error_test(bad_input/fluid_pressure_drop_one_boundary PRM bad_input/fluid_pressure_drop_one_boundary.prm MESSAGE "`Pressure drop boundaries` in `subsection Fluid` needs two boundary names")
 vofdem_error_test(bad_input/coupling_bed_bottom_not_a_number PRM bad_input/coupling_bed_bottom_not_a_number.prm MESSAGE "`Bed bottom` in `subsection Coupling` must be `auto` or a height")
+vofdem_error_test(bad_input/load_balancing_negative_imbalance PRM bad_input/load_balancing_negative_imbalance.prm MESSAGE "entry named Maximum imbalance does not match" )
+vofdem_error_test(bad_input/load_balancing_negative_contact_weight PRM bad_input/load_balancing_negative_contact_weight.prm MESSAGE "entry named Contact weight does not match" )
