@@ -66,3 +66,5 @@ vofdem_error_test(bad_input/fluid_pressure_drop_one_boundary PRM bad_input/fluid
 vofdem_error_test(bad_input/coupling_bed_bottom_not_a_number PRM bad_input/coupling_bed_bottom_not_a_number.prm MESSAGE "`Bed bottom` in `subsection Coupling` must be `auto` or a height")
 vofdem_error_test(bad_input/load_balancing_negative_imbalance PRM bad_input/load_balancing_negative_imbalance.prm MESSAGE "entry named Maximum imbalance does not match" )
 vofdem_error_test(bad_input/load_balancing_negative_contact_weight PRM bad_input/load_balancing_negative_contact_weight.prm MESSAGE "entry named Contact weight does not match" )
+vofdem_error_test(bad_input/fluid_weak_no_slip_penalty_zero PRM bad_input/fluid_weak_no_slip_penalty_zero.prm MESSAGE "`Weak no-slip penalty`" "must be > 0")
+vofdem_error_test(bad_input/fluid_force_on_weak_no_slip PRM bad_input/fluid_force_on_weak_no_slip.prm MESSAGE "`Boundary = top`" "subsection Forces" "Fluid = no-slip")

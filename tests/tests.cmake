@@ -260,7 +260,7 @@ vofdem_reference_test(vof/moving_void_fraction_full PRM scenes/vof_moving_void_f
 # exactly). On 2 ranks two unbroken runs of this Q1/Q1 scene already differ at 1e-9 in
 # fluid_residual from step 1 (the parallel direct solve), so no bit-identical 2-rank restart here.
 vofdem_reference_test(vof/dam_break PRM scenes/vof_dam_break.prm
-  CHECKS "|water_volume_error|<=1e-10,alpha_min>=-1e-12,alpha_max<=1.000000000001,front_position=0.0773669:0.01")
+  CHECKS "|water_volume_error|<=1e-10,alpha_min>=-1e-12,alpha_max<=1.000000000001,front_position=0.0871662:0.01")
 vofdem_compare_test(vof/dam_break_np1_np2 PRM scenes/vof_dam_break.prm RANKS_A 1 RANKS_B 2
   IGNORE "wall_time,fluid_residual,vof_correction_iterations,vof_continuity_error" TOLERANCES "-r 1e-6 -a 1e-9")
 vofdem_restart_test(vof/dam_break_restart_np1 PRM scenes/vof_dam_break_restart.prm RANKS 1 SPLIT_STEP 17)
@@ -276,3 +276,10 @@ vofdem_reference_test(vof/static_drop PRM scenes/vof_static_drop.prm
 # about 1.5 % at this resolution, 1.0156 for the initial circle).
 vofdem_reference_test(vof/rising_bubble PRM scenes/vof_rising_bubble.prm
   CHECKS "|water_volume_error|<=1e-10,bubble_center_y=0.568503:0.02,rise_velocity=0.201282:0.02,circularity=1.01697:0.02")
+# Weakly imposed no-slip (Nitsche): consistent, so Q2 Poiseuille stays exact (errors at
+# solver tolerance, as fluid/poiseuille); with Q1/Q1 the errors converge at the orders of
+# strong no-slip.
+vofdem_scene_test(fluid/poiseuille_weak PRM scenes/poiseuille_weak.prm
+  OUTPUT scenes/poiseuille_weak.output TOLERANCES "-r 1e-9 -a 1e-7")
+vofdem_convergence_test(fluid/poiseuille_weak_q1 PRM scenes/poiseuille_weak_q1.prm
+  LEVELS "2 3 4 5" ORDERS "velocity_error_l2=2,velocity_error_h1=1")

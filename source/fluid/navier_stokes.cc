@@ -52,6 +52,10 @@
 #include <boost/archive/text_iarchive.hpp>
 #include <boost/archive/text_oarchive.hpp>
 
+#include <Amesos.h>
+#include <Amesos_BaseSolver.h>
+#include <Amesos_Mumps.h>
+#include <Epetra_LinearProblem.h>
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
@@ -79,9 +83,74 @@ namespace vofdem
 
   namespace
   {
+    /**
+     * A sparse direct factorization through Amesos. Unlike deal.II's SolverDirect it
+     * reaches MUMPS's controls: MUMPS sizes its workspace from the analysis, and numerical
+     * pivoting (rows of rho/dt that differ by 1000 between water and air) can exceed it
+     * (INFOG(1) = -9); the factorization is then repeated with ICNTL(14), the percentage
+     * of extra workspace, doubled (20 -> 40 -> ... -> 1280). The percentage that worked
+     * is where the next factorization starts (`extra_workspace`, kept by the caller).
+     */
+    class DirectFactorization
+    {
+    public:
+      /** Factorizes `matrix`; false if the package failed (every rank agrees). */
+      bool
+      factorize(const TrilinosWrappers::SparseMatrix &matrix,
+                const std::string                    &package,
+                const MPI_Comm                        comm,
+                int                                  &extra_workspace)
+      {
+        problem          = std::make_unique<Epetra_LinearProblem>(const_cast<Epetra_CrsMatrix *>(
+                                                           &matrix.trilinos_matrix()),
+                                                         nullptr,
+                                                         nullptr);
+        const bool mumps = package == "Amesos_Mumps";
+        for (int extra = std::max(extra_workspace, 20);; extra *= 2)
+          {
+            Amesos factory;
+            solver.reset(factory.Create(package.c_str(), *problem));
+            AssertThrow(solver, ExcMessage("Amesos has no package " + package));
+            Teuchos::ParameterList list;
+            list.set("MaxProcs", -3);
+            solver->SetParameters(list);
+            if (mumps)
+              static_cast<Amesos_Mumps *>(solver.get())->SetICNTL(14, extra);
+            int error = solver->SymbolicFactorization();
+            if (error == 0)
+              error = solver->NumericFactorization();
+            error = dealii::Utilities::MPI::max(error != 0 ? 1 : 0, comm);
+            if (error == 0)
+              {
+                extra_workspace = extra;
+                return true;
+              }
+            if (!mumps || extra >= 1280)
+              {
+                solver.reset();
+                return false;
+              }
+          }
+      }
+
+      void
+      solve(TrilinosWrappers::MPI::Vector &x, const TrilinosWrappers::MPI::Vector &b)
+      {
+        problem->SetLHS(&x.trilinos_vector());
+        problem->SetRHS(const_cast<Epetra_MultiVector *>(
+          static_cast<const Epetra_MultiVector *>(&b.trilinos_vector())));
+        AssertThrow(solver->Solve() == 0, ExcMessage("The direct solve failed."));
+      }
+
+    private:
+      std::unique_ptr<Epetra_LinearProblem> problem;
+      std::unique_ptr<Amesos_BaseSolver>    solver;
+    };
+
     enum class FluidBoundary
     {
       no_slip,
+      weak_no_slip,
       velocity,
       slip,
       outflow,
@@ -387,6 +456,8 @@ namespace vofdem
     bool         laplacian_form  = false;
     double       max_cfl         = 0;
     double       grad_div        = 0;
+    double       nitsche_penalty = 10;
+    bool         has_weak_walls  = false;
 
     // Physics.
     Coefficient<dim> density, viscosity, void_fraction, exchange, particle_velocity, body_force;
@@ -442,8 +513,8 @@ namespace vofdem
     VectorType                                                    system_rhs;
     VectorType present, old_solution, older_solution; // ghosted
     std::unique_ptr<TrilinosWrappers::PreconditionBase>                       preconditioner_object;
-    SolverControl                                                             direct_control{1, 0};
-    std::unique_ptr<TrilinosWrappers::SolverDirect>                           direct;
+    std::unique_ptr<DirectFactorization>                                      direct;
+    int                                                                       mumps_workspace = 20;
     std::unique_ptr<parallel::distributed::SolutionTransfer<dim, VectorType>> transfer;
     unsigned int                                                              steps_done = 0;
     double a0 = 0, a1 = 0, a2 = 0;
@@ -551,6 +622,14 @@ namespace vofdem
                       Patterns::Double(0),
                       "gamma (Pa s) of the grad-div term gamma (div(alpha u) + d alpha/dt, "
                       "div v) for Taylor-Hood elements (equal order has its own LSIC term).");
+    prm.declare_entry("Weak no-slip penalty",
+                      "10",
+                      Patterns::Double(),
+                      "gamma > 0 of the symmetric Nitsche terms of `weak no-slip` "
+                      "boundaries: the penalty gamma k^2 alpha mu / h_n (u.t) (v.t), h_n the "
+                      "cell's extent normal to the face, k the velocity degree. Larger is "
+                      "closer to `no-slip` on a given mesh; below about 4 k^2 the symmetric "
+                      "form can lose coercivity.");
     prm.declare_entry("Reference density",
                       "auto",
                       Patterns::Anything(),
@@ -692,19 +771,24 @@ namespace vofdem
   void
   FluidSolver<dim>::declare_boundary_parameters(ParameterHandler &prm)
   {
-    prm.declare_entry("Fluid",
-                      "unset",
-                      Patterns::Selection(
-                        "unset|no-slip|velocity|superficial velocity|slip|outflow|pressure"),
-                      "The fluid condition: `no-slip` u = 0; `velocity` u = `Fluid "
-                      "velocity`; `superficial velocity` alpha_f u = `Fluid velocity` (an "
-                      "inlet into a bed of grains that starts at the boundary: u = U / "
-                      "alpha_f, scaled so that the flux of alpha_f u is that of U); `slip` u.n = 0 "
-                      "with no tangential stress (symmetry); "
-                      "`outflow` do-nothing (zero traction, p* = 0 on average, "
-                      "hydrostatic when rho = rho_ref); `pressure` traction -p* n with p* = "
-                      "`Fluid pressure`. Must be set on every boundary when `subsection "
-                      "Fluid` is enabled.");
+    prm.declare_entry(
+      "Fluid",
+      "unset",
+      Patterns::Selection(
+        "unset|no-slip|weak no-slip|velocity|superficial velocity|slip|outflow|pressure"),
+      "The fluid condition: `no-slip` u = 0; `weak no-slip` u.n = 0 with "
+      "the tangential u = 0 imposed weakly (Nitsche, `Weak no-slip "
+      "penalty` of `subsection Fluid`): on a mesh that does not resolve the "
+      "boundary layer it acts as a wall function, and it tends to `no-slip` "
+      "as h -> 0; `velocity` u = `Fluid "
+      "velocity`; `superficial velocity` alpha_f u = `Fluid velocity` (an "
+      "inlet into a bed of grains that starts at the boundary: u = U / "
+      "alpha_f, scaled so that the flux of alpha_f u is that of U); `slip` u.n = 0 "
+      "with no tangential stress (symmetry); "
+      "`outflow` do-nothing (zero traction, p* = 0 on average, "
+      "hydrostatic when rho = rho_ref); `pressure` traction -p* n with p* = "
+      "`Fluid pressure`. Must be set on every boundary when `subsection "
+      "Fluid` is enabled.");
     prm.declare_entry("Fluid pressure",
                       "0",
                       Patterns::Double(),
@@ -752,6 +836,10 @@ namespace vofdem
     max_cfl         = prm.get_double("Maximum CFL");
     laplacian_form  = prm.get("Viscous term") == "laplacian";
     grad_div        = prm.get_double("Grad-div coefficient");
+    nitsche_penalty = prm.get_double("Weak no-slip penalty");
+    check_input(nitsche_penalty > 0,
+                "`Weak no-slip penalty` in `subsection Fluid` must be > 0 (it is " +
+                  prm.get("Weak no-slip penalty") + "); 10 is a safe value.");
     gravity         = get_point<dim>(prm, "Gravity", where);
     reference_point = get_point<dim>(prm, "Reference point", where);
 
@@ -880,17 +968,19 @@ namespace vofdem
         const std::string here = "subsection Boundary conditions / subsection " + boundary_name;
         prm.enter_subsection(boundary_name);
         const std::string type = prm.get("Fluid");
-        check_input(type != "unset",
-                    "Boundary '" + boundary_name +
-                      "' has no fluid condition: set `Fluid = no-slip|velocity|superficial "
-                      "velocity|slip|outflow|pressure` in `" +
-                      here + "`.");
-        FluidBoundary t    = type == "no-slip"  ? FluidBoundary::no_slip :
-                             type == "velocity" ? FluidBoundary::velocity :
-                             type == "slip"     ? FluidBoundary::slip :
-                             type == "outflow"  ? FluidBoundary::outflow :
-                             type == "pressure" ? FluidBoundary::pressure :
-                                                  FluidBoundary::superficial;
+        check_input(
+          type != "unset",
+          "Boundary '" + boundary_name +
+            "' has no fluid condition: set `Fluid = no-slip|weak no-slip|velocity|superficial "
+            "velocity|slip|outflow|pressure` in `" +
+            here + "`.");
+        FluidBoundary t    = type == "no-slip"      ? FluidBoundary::no_slip :
+                             type == "weak no-slip" ? FluidBoundary::weak_no_slip :
+                             type == "velocity"     ? FluidBoundary::velocity :
+                             type == "slip"         ? FluidBoundary::slip :
+                             type == "outflow"      ? FluidBoundary::outflow :
+                             type == "pressure"     ? FluidBoundary::pressure :
+                                                      FluidBoundary::superficial;
         boundary_types[id] = t;
         if (t == FluidBoundary::velocity || t == FluidBoundary::superficial)
           {
@@ -903,6 +993,18 @@ namespace vofdem
           boundary_pressure[id] = prm.get_double("Fluid pressure");
         if (t == FluidBoundary::outflow || t == FluidBoundary::pressure)
           pin_pressure = false;
+        if (t == FluidBoundary::weak_no_slip)
+          {
+            has_weak_walls = true;
+            // The force is the residual at the boundary's velocity dofs, which a weakly
+            // imposed tangential velocity leaves zero.
+            check_input(id != force_boundary,
+                        "`Boundary = " + boundary_name +
+                          "` in `subsection Fluid / subsection Forces` has `Fluid = weak "
+                          "no-slip`: forces are measured on `no-slip` boundaries only; set "
+                          "`Fluid = no-slip` in `" +
+                          here + "`.");
+          }
         prm.leave_subsection();
       }
     prm.leave_subsection();
@@ -952,7 +1054,7 @@ namespace vofdem
                                     pattern,
                                     zero_constraints,
                                     false,
-                                    Utilities::MPI::this_mpi_process(comm));
+                                    dealii::Utilities::MPI::this_mpi_process(comm));
     pattern.compress();
     // The factorization and preconditioner refer to the old matrix: drop them first.
     direct.reset();
@@ -1032,7 +1134,7 @@ namespace vofdem
                 BoundaryVelocity<dim>(*boundary_velocity.at(id), time),
                 c,
                 velocity_mask);
-            else if (type == FluidBoundary::slip)
+            else if (type == FluidBoundary::slip || type == FluidBoundary::weak_no_slip)
               slip.insert(id);
           }
         if (!slip.empty())
@@ -1048,7 +1150,7 @@ namespace vofdem
                   pin = i;
                   break;
                 }
-            pin = Utilities::MPI::min(pin, comm);
+            pin = dealii::Utilities::MPI::min(pin, comm);
             if (relevant.is_element(pin) && !c.is_constrained(pin))
               c.add_line(pin);
           }
@@ -1511,6 +1613,71 @@ namespace vofdem
                     fe_face_values.JxW(q);
               }
           }
+
+    // `weak no-slip` faces (Nitsche): u.n = 0 is a constraint, so the test functions are
+    // tangential there and the terms act on the tangential velocity. Residual
+    //   - alpha (tau(u) - p* I) n . v  - alpha (tau(v) n) . u  + beta u . v,
+    // beta = gamma k^2 alpha mu / h_n: consistent (the exact u = 0 makes the last two
+    // vanish and the first is the boundary term of the integration by parts) and
+    // symmetric, so the Jacobian below is exact (the terms are linear in u and p*).
+    if (has_weak_walls && cell->at_boundary())
+      for (const auto face : cell->face_indices())
+        {
+          if (!cell->face(face)->at_boundary())
+            continue;
+          const auto type = boundary_types.find(cell->face(face)->boundary_id());
+          if (type == boundary_types.end() || type->second != FluidBoundary::weak_no_slip)
+            continue;
+          fe_face_values.reinit(cell, face);
+          fill_coefficients(cell, fe_face_values.get_quadrature_points());
+          const double h_n  = cell->measure() / cell->face(face)->measure();
+          const double k2   = double(velocity_degree) * velocity_degree;
+          auto        &phi  = sd.phi;
+          auto        &gphi = sd.grad_phi;
+          auto        &psi  = sd.psi;
+          for (unsigned int q = 0; q < fe_face_values.n_quadrature_points; ++q)
+            {
+              const double          mu    = coefficients.viscosity[q];
+              const double          alpha = coefficients.void_fraction[q];
+              const Tensor<1, dim> &n     = fe_face_values.normal_vector(q);
+              const double          beta  = nitsche_penalty * k2 * alpha * mu / h_n;
+              const double          JxW   = fe_face_values.JxW(q);
+              // Viscous traction tau(w) n of a velocity field w with gradient g.
+              const auto traction = [&](const Tensor<2, dim> &g) {
+                if (laplacian_form)
+                  return Tensor<1, dim>(mu * (g * n));
+                Tensor<1, dim> t = mu * ((g + transpose(g)) * n);
+                t -= 2. / 3. * mu * trace(g) * n;
+                return t;
+              };
+              Tensor<1, dim> uq;
+              Tensor<2, dim> gu;
+              double         pq = 0;
+              for (unsigned int i = 0; i < n_dofs; ++i)
+                {
+                  phi[i]  = fe_face_values[velocities].value(i, q);
+                  gphi[i] = fe_face_values[velocities].gradient(i, q);
+                  psi[i]  = fe_face_values[pressure].value(i, q);
+                  uq += sd.local_present(i) * phi[i];
+                  gu += sd.local_present(i) * gphi[i];
+                  pq += sd.local_present(i) * psi[i];
+                }
+              const Tensor<1, dim> t_u = alpha * (traction(gu) - pq * n);
+              for (unsigned int i = 0; i < n_dofs; ++i)
+                {
+                  const Tensor<1, dim> t_v = alpha * traction(gphi[i]);
+                  local_rhs(i) -= (-(t_u * phi[i]) - t_v * uq + beta * (uq * phi[i])) * JxW;
+                  if (!matrix)
+                    continue;
+                  for (unsigned int j = 0; j < n_dofs; ++j)
+                    {
+                      const Tensor<1, dim> t_w = alpha * (traction(gphi[j]) - psi[j] * n);
+                      local_matrix(i, j) +=
+                        (-(t_w * phi[i]) - t_v * phi[j] + beta * (phi[j] * phi[i])) * JxW;
+                    }
+                }
+            }
+        }
   }
 
 
@@ -1543,7 +1710,8 @@ namespace vofdem
                                      *fe,
                                      face_quadrature,
                                      update_values | update_normal_vectors |
-                                       update_quadrature_points | update_JxW_values);
+                                       update_quadrature_points | update_JxW_values |
+                                       (has_weak_walls ? update_gradients : update_default));
     const unsigned int                   n_dofs = fe->n_dofs_per_cell();
     FullMatrix<double>                   local_matrix(n_dofs, n_dofs);
     Vector<double>                       local_rhs(n_dofs);
@@ -1661,12 +1829,13 @@ namespace vofdem
               }
         }
     const int rank =
-      Utilities::MPI::min(found ? static_cast<int>(Utilities::MPI::this_mpi_process(comm)) :
-                                  std::numeric_limits<int>::max(),
-                          comm);
+      dealii::Utilities::MPI::min(found ? static_cast<int>(
+                                            dealii::Utilities::MPI::this_mpi_process(comm)) :
+                                          std::numeric_limits<int>::max(),
+                                  comm);
     if (rank == std::numeric_limits<int>::max())
       return "somewhere in the residual";
-    where = Utilities::MPI::broadcast(comm, where, rank);
+    where = dealii::Utilities::MPI::broadcast(comm, where, rank);
     std::ostringstream s;
     s << "first in the cell at (" << where << ") (solution or residual)";
     return s.str();
@@ -1703,10 +1872,42 @@ namespace vofdem
         preconditioner_object.reset();
         direct.reset();
       }
-    double first = 0;
+    // The factorization of a new Jacobian at `present` (the residual too).
+    const auto refresh_jacobian = [&]() {
+      assemble(true);
+      ++last_jacobian_updates;
+      if (linear_method == "direct")
+        {
+          TimerOutput::Scope scope(context.timer, "fluid factorization");
+          direct = std::make_unique<DirectFactorization>();
+          if (direct_solver == "mumps")
+            {
+              // The workspace grows on INFOG(1) = -9 (DirectFactorization); if
+              // MUMPS still fails, KLU for the rest of the run.
+              if (!direct->factorize(system_matrix, "Amesos_Mumps", comm, mumps_workspace))
+                {
+                  direct_solver = "klu";
+                  if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+                    std::cerr << "vofdem: MUMPS could not factorize the fluid's Jacobian "
+                                 "at step "
+                              << context.time.step << "; continuing with `Direct solver = klu`."
+                              << std::endl;
+                }
+            }
+          if (direct_solver == "klu")
+            AssertThrow(direct->factorize(system_matrix, "Amesos_Klu", comm, mumps_workspace),
+                        ExcMessage("KLU could not factorize the fluid's Jacobian at "
+                                   "step " +
+                                   std::to_string(context.time.step) + "."));
+        }
+    };
+
+    double     first    = 0;
+    double     residual = assemble(false);
+    double     trial    = 0;
+    VectorType base(owned, comm);
     for (unsigned int it = 0;; ++it)
       {
-        const double residual = assemble(false);
         residual_history.push_back(residual);
         if (it == 0)
           first = residual;
@@ -1746,48 +1947,40 @@ namespace vofdem
           it == 0 || residual <= reuse_contraction * residual_history[residual_history.size() - 2];
         const bool reuse = linear_method == "direct" && jacobian_reuse && direct && contracting;
         if (!reuse)
-          {
-            assemble(true);
-            ++last_jacobian_updates;
-            if (linear_method == "direct")
-              {
-                TimerOutput::Scope scope(context.timer, "fluid factorization");
-                const auto         factorize = [&](const std::string &package) {
-                  direct = std::make_unique<TrilinosWrappers::SolverDirect>(
-                    direct_control,
-                    TrilinosWrappers::SolverDirect::AdditionalData(false, package));
-                  direct->initialize(system_matrix);
-                };
-                if (direct_solver == "mumps")
-                  {
-                    // MUMPS sizes its workspace from an estimate that numerical pivoting
-                    // can exceed (INFOG(1) = -9, e.g. with density ratio 1000): then KLU,
-                    // for the rest of the run.
-                    try
-                      {
-                        factorize("Amesos_Mumps");
-                      }
-                    catch (const std::exception &)
-                      {
-                        direct_solver = "klu";
-                        if (Utilities::MPI::this_mpi_process(comm) == 0)
-                          std::cerr << "vofdem: MUMPS could not factorize the fluid's Jacobian "
-                                       "at step "
-                                    << context.time.step
-                                    << " (workspace); continuing with `Direct solver = klu`."
-                                    << std::endl;
-                        factorize("Amesos_Klu");
-                      }
-                  }
-                else
-                  factorize("Amesos_Klu");
-              }
-          }
+          refresh_jacobian();
         last_linear_iterations += solve_linear(update, residual);
         zero_constraints.distribute(update);
-        guess = present;
-        guess += update;
-        present = guess;
+
+        // Globalisation: the step is kept if it lowers the residual. If not, and the
+        // Jacobian was an old one, the step is computed again with the Jacobian of
+        // this iterate; then the step is halved (down to 1/64, which is kept whatever
+        // its residual, for the iteration limit to decide).
+        base         = present;
+        bool   stale = reuse;
+        double step  = 1;
+        for (;;)
+          {
+            guess = base;
+            guess.add(step, update);
+            present = guess;
+            trial   = assemble(false);
+            if (std::isfinite(trial) &&
+                (trial < residual || trial <= std::max(newton_tolerance, newton_relative * first)))
+              break;
+            if (stale)
+              {
+                present = base;
+                refresh_jacobian();
+                last_linear_iterations += solve_linear(update, residual);
+                zero_constraints.distribute(update);
+                stale = false;
+                continue;
+              }
+            if (step <= 1. / 64)
+              break;
+            step /= 2;
+          }
+        residual = trial;
       }
     normalize_pressure();
   }
@@ -1854,7 +2047,7 @@ namespace vofdem
             umax = std::max(umax, v.norm());
           rate = std::max(rate, umax / cell->minimum_vertex_distance());
         }
-    rate      = Utilities::MPI::max(rate, comm);
+    rate      = dealii::Utilities::MPI::max(rate, comm);
     double dt = rate > 0 ? max_cfl / rate : std::numeric_limits<double>::max();
     if (context.time.dt > 0)
       dt = std::min(dt, 1.2 * context.time.dt);
@@ -2047,8 +2240,8 @@ namespace vofdem
     ExactSum::reduce(sums, comm);
     statistics.add("fluid_kinetic_energy", sums[0].value());
     statistics.add("divergence_l2", std::sqrt(sums[1].value()));
-    statistics.add("max_velocity", Utilities::MPI::max(max_u, comm));
-    statistics.add("cfl", t.steady ? 0. : Utilities::MPI::max(rate, comm) * t.dt);
+    statistics.add("max_velocity", dealii::Utilities::MPI::max(max_u, comm));
+    statistics.add("cfl", t.steady ? 0. : dealii::Utilities::MPI::max(rate, comm) * t.dt);
     if (has_exact_solution)
       {
         std::vector<ExactSum> v{volume};
@@ -2101,13 +2294,14 @@ namespace vofdem
               }
             catch (...)
               {}
-            const unsigned int me = Utilities::MPI::this_mpi_process(comm);
+            const unsigned int me = dealii::Utilities::MPI::this_mpi_process(comm);
             const unsigned int owner =
-              Utilities::MPI::min(found ? me : std::numeric_limits<unsigned int>::max(), comm);
+              dealii::Utilities::MPI::min(found ? me : std::numeric_limits<unsigned int>::max(),
+                                          comm);
             check_input(owner != std::numeric_limits<unsigned int>::max(),
                         "A point of `Pressure points` in `subsection Fluid` lies outside the "
                         "mesh; give points inside the domain.");
-            value = Utilities::MPI::broadcast(comm, value, owner);
+            value = dealii::Utilities::MPI::broadcast(comm, value, owner);
             values.push_back(value);
           }
         for (unsigned int i = 0; i < values.size(); ++i)
