@@ -99,6 +99,7 @@ namespace vofdem
     if (n_ranks > 1)
       MPI_Allreduce(MPI_IN_PLACE, partial.data(), partial.size(), MPI_INT64_T, MPI_SUM, comm);
 
+    largest_terms = largest;
     for (unsigned int k = 0; k < n_sets; ++k)
       {
         if (!std::isfinite(largest[k]))

@@ -273,6 +273,15 @@ namespace vofdem
     particles.set_cell_work_function([this](std::vector<unsigned int> &work) {
       count_contacts_per_cell(work);
     });
+    // The grains' statistics row in one reduction (with the particle system's columns).
+    particles.set_statistics_provider(
+      n_statistic_sets,
+      [this](GridSums &sums) {
+        fill_statistics(sums);
+      },
+      [this](Statistics &statistics, const GridSums &sums) {
+        report_statistics(statistics, sums);
+      });
   }
 
 
@@ -1523,39 +1532,73 @@ namespace vofdem
 
   template <int dim>
   void
-  DEMSolver<dim>::add_statistics(Statistics &statistics)
+  DEMSolver<dim>::add_statistics(Statistics &)
   {
-    // rotational energy, then the grains' velocity components
-    const double rho    = material.density;
-    double      *energy = nullptr;
-    double      *velocities[3];
-    statistic_sums.terms(0).resize(n_local);
-    energy = statistic_sums.terms(0).data();
-    for (unsigned int c = 0; c < 3; ++c)
+    // The columns come with the particle system's (fill_statistics, report_statistics).
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::fill_statistics(GridSums &sums)
+  {
+    AssertThrow(n_local == particles.handler().n_locally_owned_particles(),
+                ExcMessage("The DEM's arrays of the grains are out of date at the statistics."));
+    // The particle system's sets: kinetic energy and location, with its formula (the same
+    // bits as its loop over the handler).
+    const double rho_p = particles.particle_density();
+    double      *set[1 + 3 + n_statistic_sets];
+    for (unsigned int s = 0; s < 1 + dim + n_statistic_sets; ++s)
       {
-        statistic_sums.terms(1 + c).resize(n_local);
-        velocities[c] = statistic_sums.terms(1 + c).data();
+        const bool one_term = s >= 1 + dim + 4; // contacts, sleeping, max_overlap
+        sums.terms(s).resize(one_term ? 1 : n_local);
+        set[s] = sums.terms(s).data();
       }
+    // Then this solver's: rotational energy, the velocity components; one term each for
+    // the contacts, the sleeping grains and the largest overlap (its `largest()`).
+    const double rho   = material.density;
+    double      *e_rot = set[1 + dim];
     for (unsigned int k = 0; k < n_local; ++k)
       {
         const double *props = properties_of[k];
         const double  d     = props[diameter];
-        const Vector3 w     = slot(props, omega);
-        const double  I     = 0.1 * rho * M_PI * d * d * d / 6 * d * d;
-        energy[k]           = 0.5 * I * (w * w);
+        double        v2    = 0;
+        for (unsigned int c = 0; c < dim; ++c)
+          v2 += props[velocity + c] * props[velocity + c];
+        const double mass   = rho_p * numbers::PI * d * d * d / 6.;
+        set[0][k]           = 0.5 * mass * v2;
+        const Point<dim> &x = *location_of[k];
+        for (unsigned int c = 0; c < dim; ++c)
+          set[1 + c][k] = x[c];
+        const Vector3 w = slot(props, omega);
+        const double  I = 0.1 * rho * M_PI * d * d * d / 6 * d * d;
+        e_rot[k]        = 0.5 * I * (w * w);
         for (unsigned int c = 0; c < 3; ++c)
-          velocities[c][k] = props[velocity + c];
+          set[1 + dim + 1 + c][k] = props[velocity + c];
       }
-    statistic_sums.reduce(context.mpi_communicator);
-    const auto n_grains = particles.handler().n_global_particles();
+    set[1 + dim + 4][0] = static_cast<double>(n_contacts);
+    set[1 + dim + 5][0] = static_cast<double>(n_asleep);
+    set[1 + dim + 6][0] = max_overlap;
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::report_statistics(Statistics &statistics, const GridSums &sums)
+  {
+    const unsigned int first    = 1 + dim;
+    const auto         n_grains = particles.handler().n_global_particles();
     for (unsigned int c = 0; c < 3; ++c)
       statistics.add(std::string("mean_particle_velocity_") + "xyz"[c],
-                     n_grains > 0 ? statistic_sums.value(1 + c) / n_grains : 0.);
-    statistics.add_integer("contacts", Utilities::MPI::sum(n_contacts, context.mpi_communicator));
-    statistics.add("particle_rotational_energy", statistic_sums.value(0));
-    statistics.add("max_overlap", Utilities::MPI::max(max_overlap, context.mpi_communicator));
+                     n_grains > 0 ? sums.value(first + 1 + c) / n_grains : 0.);
+    // (integer sums below 2^53: the grid sum of one term per rank is exact)
+    statistics.add_integer("contacts", static_cast<unsigned long long>(sums.value(first + 4)));
+    statistics.add("particle_rotational_energy", sums.value(first));
+    statistics.add("max_overlap", sums.largest(first + 6));
     statistics.add_integer("dem_list_rebuilds", n_rebuilds);
-    statistics.add_integer("sleeping", Utilities::MPI::sum(n_asleep, context.mpi_communicator));
+    statistics.add_integer("sleeping", static_cast<unsigned long long>(sums.value(first + 5)));
   }
 
   template class DEMSolver<2>;

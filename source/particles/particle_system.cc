@@ -1140,19 +1140,22 @@ namespace vofdem
         centre[c] = &statistic_sums.terms(1 + c);
         centre[c]->clear();
       }
-    for (const auto &particle : particle_handler)
-      {
-        const auto   props = particle.get_properties();
-        const double d     = props[diameter_index];
-        double       v2    = 0;
-        for (unsigned int c = 0; c < dim; ++c)
-          v2 += props[velocity_index + c] * props[velocity_index + c];
-        const double mass = density * numbers::PI * d * d * d / 6.;
-        energy.push_back(0.5 * mass * v2);
-        const Point<dim> &x = particle.get_location();
-        for (unsigned int c = 0; c < dim; ++c)
-          centre[c]->push_back(x[c]);
-      }
+    if (statistics_fill)
+      statistics_fill(statistic_sums);
+    else
+      for (const auto &particle : particle_handler)
+        {
+          const auto   props = particle.get_properties();
+          const double d     = props[diameter_index];
+          double       v2    = 0;
+          for (unsigned int c = 0; c < dim; ++c)
+            v2 += props[velocity_index + c] * props[velocity_index + c];
+          const double mass = density * numbers::PI * d * d * d / 6.;
+          energy.push_back(0.5 * mass * v2);
+          const Point<dim> &x = particle.get_location();
+          for (unsigned int c = 0; c < dim; ++c)
+            centre[c]->push_back(x[c]);
+        }
     statistic_sums.reduce(comm);
     const unsigned long long n = particle_handler.n_global_particles();
     statistics.add_integer("particles", n);
@@ -1163,6 +1166,22 @@ namespace vofdem
     for (unsigned int c = 0; c < dim; ++c)
       statistics.add(std::string("particle_centroid_") + axis[c],
                      n > 0 ? statistic_sums.value(1 + c) / n : 0.);
+    if (statistics_report)
+      statistics_report(statistics, statistic_sums);
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::set_statistics_provider(
+    const unsigned int                                  n_sets,
+    std::function<void(GridSums &)>                     fill,
+    std::function<void(Statistics &, const GridSums &)> report)
+  {
+    statistic_sums.resize(1 + dim + n_sets);
+    statistics_fill   = std::move(fill);
+    statistics_report = std::move(report);
   }
 
 

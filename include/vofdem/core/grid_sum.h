@@ -29,7 +29,23 @@ namespace vofdem
     explicit GridSums(const unsigned int n_sets)
         : sets(n_sets)
         , values(n_sets, 0.)
+        , largest_terms(n_sets, 0.)
     {}
+
+    /** The number of sets (keeps the terms of the first ones). */
+    void
+    resize(const unsigned int n_sets)
+    {
+      sets.resize(n_sets);
+      values.resize(n_sets, 0.);
+      largest_terms.resize(n_sets, 0.);
+    }
+
+    unsigned int
+    size() const
+    {
+      return sets.size();
+    }
 
     /** The terms of set k on this rank. */
     std::vector<double> &
@@ -49,8 +65,20 @@ namespace vofdem
       return values[k];
     }
 
+    /**
+     * max_i |x_ki| over all ranks of the last `reduce()` (infinite if a term was not
+     * finite): a set of one term per rank gives the maximum of non-negative values
+     * without a collective of its own.
+     */
+    double
+    largest(const unsigned int k) const
+    {
+      return largest_terms[k];
+    }
+
   private:
     std::vector<std::vector<double>> sets;
     std::vector<double>              values;
+    std::vector<double>              largest_terms;
   };
 } // namespace vofdem

@@ -270,6 +270,11 @@ namespace vofdem
     unsigned long long n_asleep    = 0;
 
     // the terms of the statistics sums: rotational energy, then the velocity components
-    GridSums statistic_sums{4};
+    /** Sets this solver adds to the particle system's statistics sums. */
+    static constexpr unsigned int n_statistic_sets = 7;
+    void
+    fill_statistics(GridSums &sums);
+    void
+    report_statistics(Statistics &statistics, const GridSums &sums);
   };
 } // namespace vofdem

@@ -108,6 +108,20 @@ namespace vofdem
     void
     add_statistics(Statistics &statistics) override;
 
+    /**
+     * Statistics another physics (the DEM) reduces together with these, so that the
+     * grains' whole row costs one `GridSums::reduce()` (two collectives) instead of one
+     * per physics and column. `n_sets` sets follow this system's 1 + dim (kinetic
+     * energy, coordinates); `fill` fills all of them, these first ones too, from the
+     * provider's arrays of the local particles (replacing the loop over the handler:
+     * kinetic energy 1/2 rho pi d^3 / 6 |v|^2 and the location, as add_statistics
+     * defines them); `report` adds the provider's columns after this system's.
+     */
+    void
+    set_statistics_provider(const unsigned int                                  n_sets,
+                            std::function<void(GridSums &)>                     fill,
+                            std::function<void(Statistics &, const GridSums &)> report);
+
     void
     write_output(const unsigned int index) override;
 
@@ -323,7 +337,10 @@ namespace vofdem
 
     PvdRecord pvd;
 
-    // the terms of the statistics sums: kinetic energy, then the coordinates
-    GridSums statistic_sums{1 + dim};
+    // the terms of the statistics sums: kinetic energy, then the coordinates, then the
+    // provider's sets
+    GridSums                                            statistic_sums{1 + dim};
+    std::function<void(GridSums &)>                     statistics_fill;
+    std::function<void(Statistics &, const GridSums &)> statistics_report;
   };
 } // namespace vofdem
