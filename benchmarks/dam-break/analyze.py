@@ -2,7 +2,9 @@
 """Martin & Moyce dam break: RMS of Z = x_front / a against the experiment, as is and with
 the simulation shifted by the gate's release time (Z_sim(tau_i - 0.175)), for tau <= 3.
 
-usage: analyze.py statistics.csv [more.csv ...]   (prints one line per file)
+usage: analyze.py [--reference finest.csv] statistics.csv [more.csv ...]
+(prints one line per file; with --reference also the largest |Z - Z_ref| for tau <= 3,
+Z_ref interpolated linearly in time: how far a run's front is from the finest run's)
 """
 import csv
 import math
@@ -45,17 +47,31 @@ def rms(taus, zs, points, shift):
     return math.sqrt(sum(e * e for e in errors) / len(errors))
 
 
+def max_difference(taus, zs, reference):
+    """Largest |Z - Z_ref| over the run's rows with tau <= 3 (Z_ref interpolated)."""
+    ref_taus, ref_zs = reference
+    return max(abs(z - interpolate(ref_taus, ref_zs, t))
+               for t, z in zip(taus, zs) if ref_taus[0] <= t <= 3.0)
+
+
 def main():
-    print("%-40s %8s %8s %10s %10s %10s %10s %12s" % (
+    args = sys.argv[1:]
+    reference = None
+    if args and args[0] == "--reference":
+        ref_taus, ref_zs, _ = load(args[1])
+        reference = (ref_taus, ref_zs)
+        args = args[2:]
+    print("%-40s %8s %8s %10s %10s %10s %10s %12s%s" % (
         "file", "cells", "wall_s", "rms_1.125", "rms_2.25", "shift_1.125", "shift_2.25",
-        "volume_drift"))
-    for path in sys.argv[1:]:
+        "volume_drift", "  max|Z-Z_ref|" if reference else ""))
+    for path in args:
         taus, zs, rows = load(path)
         drift = max(abs(float(r["water_volume_error"])) for r in rows)
         values = [rms(taus, zs, SERIES[s], shift) for shift in (0, SHIFT) for s in SERIES]
-        print("%-40s %8s %8.1f %10.4f %10.4f %10.4f %10.4f %12.2e" % (
+        extra = " %13.4f" % max_difference(taus, zs, reference) if reference else ""
+        print("%-40s %8s %8.1f %10.4f %10.4f %10.4f %10.4f %12.2e%s" % (
             path[-40:], rows[-1]["cells"], float(rows[-1]["wall_time"]), values[0], values[1],
-            values[2], values[3], drift))
+            values[2], values[3], drift, extra))
 
 
 if __name__ == "__main__":
