@@ -260,7 +260,7 @@ vofdem_reference_test(vof/moving_void_fraction_full PRM scenes/vof_moving_void_f
 # exactly). On 2 ranks two unbroken runs of this Q1/Q1 scene already differ at 1e-9 in
 # fluid_residual from step 1 (the parallel direct solve), so no bit-identical 2-rank restart here.
 vofdem_reference_test(vof/dam_break PRM scenes/vof_dam_break.prm
-  CHECKS "|water_volume_error|<=1e-10,alpha_min>=-1e-12,alpha_max<=1.000000000001,front_position=0.0871662:0.01")
+  CHECKS "|water_volume_error|<=1e-10,water_volume=0.006532245:1e-10,alpha_min>=-1e-12,alpha_max<=1.000000000001,front_position=0.0871662:0.01")
 vofdem_compare_test(vof/dam_break_np1_np2 PRM scenes/vof_dam_break.prm RANKS_A 1 RANKS_B 2
   IGNORE "wall_time,fluid_residual,vof_correction_iterations,vof_continuity_error" TOLERANCES "-r 1e-6 -a 1e-9")
 vofdem_restart_test(vof/dam_break_restart_np1 PRM scenes/vof_dam_break_restart.prm RANKS 1 SPLIT_STEP 17)

@@ -59,7 +59,7 @@ namespace vofdem
     enum class FaceKind : unsigned char
     {
       interior,
-      wall,  // no-slip, slip: no flux
+      wall,  // no-slip, weak no-slip, slip: no flux
       fixed, // velocity: the flux of the velocity as it is
       open   // outflow, pressure: the flux may be corrected for continuity
     };
@@ -496,12 +496,13 @@ namespace vofdem
         check_input(type != "unset",
                     "Boundary '" + boundary_name +
                       "' has no fluid condition, which the phase fraction needs to know "
-                      "whether water can cross it: set `Fluid = no-slip|velocity|slip|"
-                      "outflow|pressure` in `" +
+                      "whether water can cross it: set `Fluid = no-slip|weak no-slip|velocity|"
+                      "slip|outflow|pressure` in `" +
                       here + "`.");
-        d.boundary_kind[id] = (type == "no-slip" || type == "slip") ? FaceKind::wall :
-                              type == "velocity"                    ? FaceKind::fixed :
-                                                                      FaceKind::open;
+        d.boundary_kind[id] = (type == "no-slip" || type == "weak no-slip" || type == "slip") ?
+                                FaceKind::wall :
+                              type == "velocity" ? FaceKind::fixed :
+                                                   FaceKind::open;
         prm.enter_subsection("Phase fraction");
         d.boundary_alpha[id] = parse_function<dim>(prm, 1, here + " / subsection Phase fraction");
         prm.leave_subsection();
