@@ -66,7 +66,10 @@ def main():
         "volume_drift", "  max|Z-Z_ref|" if reference else ""))
     for path in args:
         taus, zs, rows = load(path)
-        drift = max(abs(float(r["water_volume_error"])) for r in rows)
+        # The water in the tank itself (nothing may leave it: the top is far above the
+        # surge), not water_volume_error, which accounts for boundary fluxes.
+        v0 = float(rows[0]["water_volume"])
+        drift = max(abs(float(r["water_volume"]) - v0) / v0 for r in rows)
         values = [rms(taus, zs, SERIES[s], shift) for shift in (0, SHIFT) for s in SERIES]
         extra = " %13.4f" % max_difference(taus, zs, reference) if reference else ""
         print("%-40s %8s %8.1f %10.4f %10.4f %10.4f %10.4f %12.2e%s" % (

@@ -116,10 +116,12 @@ namespace vofdem
             solver->SetParameters(list);
             if (mumps)
               static_cast<Amesos_Mumps *>(solver.get())->SetICNTL(14, extra);
-            int error = solver->SymbolicFactorization();
+            // (every rank agrees on each phase before the next, collective one)
+            int error =
+              dealii::Utilities::MPI::max(solver->SymbolicFactorization() != 0 ? 1 : 0, comm);
             if (error == 0)
-              error = solver->NumericFactorization();
-            error = dealii::Utilities::MPI::max(error != 0 ? 1 : 0, comm);
+              error =
+                dealii::Utilities::MPI::max(solver->NumericFactorization() != 0 ? 1 : 0, comm);
             if (error == 0)
               {
                 extra_workspace = extra;
