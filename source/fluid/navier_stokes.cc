@@ -630,8 +630,9 @@ namespace vofdem
                       "gamma > 0 of the symmetric Nitsche terms of `weak no-slip` "
                       "boundaries: the penalty gamma k^2 alpha mu / h_n (u.t) (v.t), h_n the "
                       "cell's extent normal to the face, k the velocity degree. Larger is "
-                      "closer to `no-slip` on a given mesh; below about 4 k^2 the symmetric "
-                      "form can lose coercivity.");
+                      "closer to `no-slip` on a given mesh; the symmetric form needs gamma "
+                      "above an inverse-inequality constant of order one (k^2 is in the "
+                      "penalty already): 10 is safe.");
     prm.declare_entry("Reference density",
                       "auto",
                       Patterns::Anything(),
