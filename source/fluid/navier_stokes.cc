@@ -525,7 +525,8 @@ namespace vofdem
     // Scratch for one cell.
     struct ScratchData
     {
-      std::vector<Tensor<1, dim>> u, u_old, u_older, grad_p, phi, lap_phi, grad_div_phi, grad_psi;
+      std::vector<Tensor<1, dim>> u, u_old, u_older, grad_p, phi, lap_phi, grad_div_phi, grad_psi,
+        face_traction;
       std::vector<Tensor<3, dim>> hess_u;
       std::vector<Tensor<2, dim>> grad_u, grad_phi;
       std::vector<double>         p, div_u, div_phi, psi;
@@ -542,7 +543,7 @@ namespace vofdem
         grad_u.resize(n_q);
         p.resize(n_q);
         div_u.resize(n_q);
-        for (auto *v : {&phi, &lap_phi, &grad_div_phi, &grad_psi})
+        for (auto *v : {&phi, &lap_phi, &grad_div_phi, &grad_psi, &face_traction})
           v->resize(n_dofs);
         grad_phi.resize(n_dofs);
         div_phi.resize(n_dofs);
@@ -1666,15 +1667,19 @@ namespace vofdem
                   pq += sd.local_present(i) * psi[i];
                 }
               const Tensor<1, dim> t_u = alpha * (traction(gu) - pq * n);
+              // tau(phi_j) n once per shape function (not per pair in the Jacobian)
+              auto &tr = sd.face_traction;
+              for (unsigned int j = 0; j < n_dofs; ++j)
+                tr[j] = traction(gphi[j]);
               for (unsigned int i = 0; i < n_dofs; ++i)
                 {
-                  const Tensor<1, dim> t_v = alpha * traction(gphi[i]);
+                  const Tensor<1, dim> t_v = alpha * tr[i];
                   local_rhs(i) -= (-(t_u * phi[i]) - t_v * uq + beta * (uq * phi[i])) * JxW;
                   if (!matrix)
                     continue;
                   for (unsigned int j = 0; j < n_dofs; ++j)
                     {
-                      const Tensor<1, dim> t_w = alpha * (traction(gphi[j]) - psi[j] * n);
+                      const Tensor<1, dim> t_w = alpha * (tr[j] - psi[j] * n);
                       local_matrix(i, j) +=
                         (-(t_w * phi[i]) - t_v * phi[j] + beta * (phi[j] * phi[i])) * JxW;
                     }
