@@ -124,7 +124,8 @@ namespace vofdem
                 dealii::Utilities::MPI::max(solver->NumericFactorization() != 0 ? 1 : 0, comm);
             if (error == 0)
               {
-                extra_workspace = extra;
+                extra_workspace    = extra;
+                factorized_package = package;
                 return true;
               }
             if (!mumps || extra >= 1280)
@@ -133,6 +134,24 @@ namespace vofdem
                 return false;
               }
           }
+      }
+
+      /**
+       * Factorizes the matrix of the last `factorize()` again, whose values changed but
+       * not its sparsity pattern: the numeric phase only, on the analysis (ordering,
+       * symbolic structure) of the first. Falls back to `factorize()` if that fails.
+       */
+      bool
+      refactorize(const TrilinosWrappers::SparseMatrix &matrix,
+                  const std::string                    &package,
+                  const MPI_Comm                        comm,
+                  int                                  &extra_workspace)
+      {
+        if (solver && package == factorized_package &&
+            &matrix.trilinos_matrix() == problem->GetMatrix() &&
+            dealii::Utilities::MPI::max(solver->NumericFactorization() != 0 ? 1 : 0, comm) == 0)
+          return true;
+        return factorize(matrix, package, comm, extra_workspace);
       }
 
       void
@@ -147,6 +166,7 @@ namespace vofdem
     private:
       std::unique_ptr<Epetra_LinearProblem> problem;
       std::unique_ptr<Amesos_BaseSolver>    solver;
+      std::string                           factorized_package;
     };
 
     enum class FluidBoundary
@@ -1436,9 +1456,9 @@ namespace vofdem
         div_u[q] = trace(grad_u[q]);
       }
 
-    auto &phi = sd.phi, &lap_phi = sd.lap_phi, &grad_div_phi = sd.grad_div_phi,
-         &grad_psi = sd.grad_psi;
-    auto &grad_phi = sd.grad_phi;
+    // (the Jacobian's per-shape-function values: N_i, grad N_i, grad N_i . u, and the
+    // Laplacian and grad div of a velocity function)
+    auto &lap_phi = sd.lap_phi, &grad_div_phi = sd.grad_div_phi, &grad_psi = sd.grad_psi;
     auto &div_phi = sd.div_phi, &psi = sd.psi;
 
     const double h  = element_size<dim>(cell->measure(), velocity_degree);
@@ -1540,58 +1560,98 @@ namespace vofdem
 
         if (!matrix)
           continue;
+        // The Jacobian. Each shape function i of the FESystem has one non-zero component
+        // c_i: a velocity function is phi_i = N_i e_c, grad phi_i = e_c (x) grad N_i; a
+        // pressure function is psi_i = N_i. The j side is built as tensors (the strong
+        // residuals' derivatives); the i side is written out per component, which
+        // leaves out the products with zeros of the tensor forms.
         for (unsigned int i = 0; i < n_dofs; ++i)
           {
-            phi[i]      = fe_values[velocities].value(i, q);
-            grad_phi[i] = fe_values[velocities].gradient(i, q);
-            div_phi[i]  = trace(grad_phi[i]);
-            psi[i]      = fe_values[pressure].value(i, q);
-            grad_psi[i] = fe_values[pressure].gradient(i, q);
-            if (second_derivatives)
+            const unsigned int c = shape_component[i];
+            psi[i]               = fe_values.shape_value(i, q);
+            grad_psi[i]          = fe_values.shape_grad(i, q);
+            div_phi[i]           = grad_psi[i] * u[q]; // (here: grad N_i . u)
+            if (second_derivatives && c < dim)
               {
-                const auto hess = fe_values[velocities].hessian(i, q);
-                for (unsigned int c = 0; c < dim; ++c)
-                  {
-                    lap_phi[i][c]      = trace(hess[c]);
-                    grad_div_phi[i][c] = 0;
-                  }
-                for (unsigned int c = 0; c < dim; ++c)
-                  for (unsigned int d = 0; d < dim; ++d)
-                    grad_div_phi[i][d] += hess[c][d][c];
+                const Tensor<2, dim> hess = fe_values.shape_hessian(i, q);
+                lap_phi[i]                = Tensor<1, dim>();
+                grad_div_phi[i]           = Tensor<1, dim>();
+                lap_phi[i][c]             = trace(hess);
+                for (unsigned int d = 0; d < dim; ++d)
+                  grad_div_phi[i][d] = hess[d][c];
               }
           }
 
         for (unsigned int j = 0; j < n_dofs; ++j)
           {
             // Derivatives of the strong residuals in direction of shape function j.
-            Tensor<1, dim> dinertia = alpha * rho * (a0 * phi[j] + grad_phi[j] * u[q]);
-            if (newton)
-              dinertia += alpha * rho * (grad_u[q] * phi[j]);
-            Tensor<2, dim> dtau;
-            if (laplacian_form)
-              dtau = mu * grad_phi[j];
+            const unsigned int    cj  = shape_component[j];
+            const bool            vj  = cj < dim;
+            const double          Nj  = psi[j];
+            const Tensor<1, dim> &gNj = grad_psi[j];
+            Tensor<1, dim>        phi_j;
+            Tensor<2, dim>        grad_phi_j;
+            double                div_phi_j = 0, psi_j = 0;
+            Tensor<1, dim>        grad_psi_j;
+            if (vj)
+              {
+                phi_j[cj]      = Nj;
+                grad_phi_j[cj] = gNj;
+                div_phi_j      = gNj[cj];
+              }
             else
               {
-                dtau = mu * (grad_phi[j] + transpose(grad_phi[j]));
-                for (unsigned int d = 0; d < dim; ++d)
-                  dtau[d][d] -= 2. / 3. * mu * div_phi[j];
+                psi_j      = Nj;
+                grad_psi_j = gNj;
               }
-            const double   dR_c = alpha * div_phi[j] + galpha * phi[j];
+            Tensor<1, dim> dinertia = alpha * rho * (a0 * phi_j + grad_phi_j * u[q]);
+            if (newton)
+              dinertia += alpha * rho * (grad_u[q] * phi_j);
+            Tensor<2, dim> dtau;
+            if (laplacian_form)
+              dtau = mu * grad_phi_j;
+            else
+              {
+                dtau = mu * (grad_phi_j + transpose(grad_phi_j));
+                for (unsigned int d = 0; d < dim; ++d)
+                  dtau[d][d] -= 2. / 3. * mu * div_phi_j;
+              }
+            const double   dR_c = alpha * div_phi_j + galpha * phi_j;
             Tensor<1, dim> dR_m;
             if (equal_order)
-              dR_m = dinertia -
-                     div_alpha_tau(lap_phi[j], grad_div_phi[j], grad_phi[j], div_phi[j]) +
-                     alpha * grad_psi[j] + K * phi[j];
+              {
+                const Tensor<1, dim> zero;
+                dR_m = dinertia -
+                       div_alpha_tau(vj ? lap_phi[j] : zero,
+                                     vj ? grad_div_phi[j] : zero,
+                                     grad_phi_j,
+                                     div_phi_j) +
+                       alpha * grad_psi_j + K * phi_j;
+              }
+            const double KN_j = K * Nj;
             for (unsigned int i = 0; i < n_dofs; ++i)
               {
-                double a = dinertia * phi[i] + alpha * scalar_product(dtau, grad_phi[i]) -
-                           psi[j] * (alpha * div_phi[i] + galpha * phi[i]) + K * (phi[j] * phi[i]) +
-                           psi[i] * dR_c + tau_c * dR_c * div_phi[i];
-                if (equal_order)
+                const unsigned int    c  = shape_component[i];
+                const double          N  = psi[i];
+                const Tensor<1, dim> &gN = grad_psi[i];
+                double                a;
+                if (c < dim)
                   {
-                    a += tau_m * (grad_phi[i] * u[q]) * dR_m + tau_m / rho * (grad_psi[i] * dR_m);
-                    if (newton)
-                      a += tau_m * (grad_phi[i] * phi[j]) * R_m;
+                    a = dinertia[c] * N + alpha * (dtau[c] * gN) -
+                        psi_j * (alpha * gN[c] + galpha[c] * N) + (c == cj ? KN_j * N : 0.) +
+                        tau_c * dR_c * gN[c];
+                    if (equal_order)
+                      {
+                        a += tau_m * div_phi[i] * dR_m[c];
+                        if (newton && vj)
+                          a += tau_m * gN[cj] * Nj * R_m[c];
+                      }
+                  }
+                else
+                  {
+                    a = N * dR_c;
+                    if (equal_order)
+                      a += tau_m / rho * (gN * dR_m);
                   }
                 local_matrix(i, j) += a * JxW;
               }
@@ -1887,12 +1947,15 @@ namespace vofdem
       if (linear_method == "direct")
         {
           TimerOutput::Scope scope(context.timer, "fluid factorization");
-          direct = std::make_unique<DirectFactorization>();
+          // The same pattern as the last factorization's (`direct` is reset with the
+          // mesh): its analysis is kept, only the numeric phase is repeated.
+          if (!direct)
+            direct = std::make_unique<DirectFactorization>();
           if (direct_solver == "mumps")
             {
               // The workspace grows on INFOG(1) = -9 (DirectFactorization); if
               // MUMPS still fails, KLU for the rest of the run.
-              if (!direct->factorize(system_matrix, "Amesos_Mumps", comm, mumps_workspace))
+              if (!direct->refactorize(system_matrix, "Amesos_Mumps", comm, mumps_workspace))
                 {
                   direct_solver = "klu";
                   if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
@@ -1903,7 +1966,7 @@ namespace vofdem
                 }
             }
           if (direct_solver == "klu")
-            AssertThrow(direct->factorize(system_matrix, "Amesos_Klu", comm, mumps_workspace),
+            AssertThrow(direct->refactorize(system_matrix, "Amesos_Klu", comm, mumps_workspace),
                         ExcMessage("KLU could not factorize the fluid's Jacobian at "
                                    "step " +
                                    std::to_string(context.time.step) + "."));
