@@ -1215,6 +1215,22 @@ namespace vofdem
 
 
   template <int dim>
+  inline double
+  DEMSolver<dim>::kicked_velocity(const unsigned int k,
+                                  const double      *props,
+                                  const unsigned int c,
+                                  const double       dt) const
+  {
+    // with the coupling's virtual mass, the fluid carried along adds to the inertia
+    const double m = m_[k];
+    const double m_translation =
+      added_mass != numbers::invalid_unsigned_int ? m + props[added_mass] : m;
+    return props[velocity + c] + 0.5 * dt / m_translation * props[force + c];
+  }
+
+
+
+  template <int dim>
   void
   DEMSolver<dim>::step(const double dt)
   {
@@ -1225,12 +1241,9 @@ namespace vofdem
       const double m = m_[k];
       const double d = 2 * r_[k];
       const double I = 0.1 * m * d * d;
-      // with the coupling's virtual mass, the fluid carried along adds to the inertia
-      const double m_translation =
-        added_mass != numbers::invalid_unsigned_int ? m + props[added_mass] : m;
       for (unsigned int c = 0; c < 3; ++c)
         {
-          props[velocity + c] += 0.5 * dt / m_translation * props[force + c];
+          props[velocity + c] = kicked_velocity(k, props, c, dt);
           props[omega + c] += 0.5 * dt / I * props[torque + c];
         }
     };
@@ -1252,7 +1265,13 @@ namespace vofdem
           max_move = std::max(max_move, (x - position_at_rebuild[k]).norm_square());
         }
     }
-    max_move = std::sqrt(Utilities::MPI::max(max_move, context.mpi_communicator));
+    // The largest move over all ranks: known from the last statistics if they
+    // predicted this step (the same operations as above, so the same bits).
+    if (predicted_move >= 0 && predicted_dt == dt)
+      max_move = std::sqrt(predicted_move);
+    else
+      max_move = std::sqrt(Utilities::MPI::max(max_move, context.mpi_communicator));
+    predicted_move = -1;
     if (particles.pour() > 0)
       needs_rebuild = true; // (the particle iterators are invalid now)
     if (needs_rebuild || max_move > 0.5 * skin)
@@ -1551,7 +1570,7 @@ namespace vofdem
     double      *set[1 + 3 + n_statistic_sets];
     for (unsigned int s = 0; s < 1 + dim + n_statistic_sets; ++s)
       {
-        const bool one_term = s >= 1 + dim + 4; // contacts, sleeping, max_overlap
+        const bool one_term = s >= 1 + dim + 4; // contacts, sleeping, max_overlap, move
         sums.terms(s).resize(one_term ? 1 : n_local);
         set[s] = sums.terms(s).data();
       }
@@ -1580,6 +1599,35 @@ namespace vofdem
     set[1 + dim + 4][0] = static_cast<double>(n_contacts);
     set[1 + dim + 5][0] = static_cast<double>(n_asleep);
     set[1 + dim + 6][0] = max_overlap;
+    // The next step's largest move on this rank (its drift as step() computes it), for
+    // the next step's rebuild decision; 0 when it cannot be predicted.
+    double move = 0;
+    if (can_predict_move())
+      for (unsigned int k = 0; k < n_local; ++k)
+        {
+          const double *props = properties_of[k];
+          if (sleeping && props[quiet] >= sleep_time)
+            continue;
+          Vector3 x = to3<dim>(*location_of[k]);
+          for (unsigned int c = 0; c < 3; ++c)
+            x[c] += dt_step * kicked_velocity(k, props, c, dt_step);
+          move = std::max(move, (x - position_at_rebuild[k]).norm_square());
+        }
+    set[1 + dim + 7][0] = move;
+  }
+
+
+
+  template <int dim>
+  bool
+  DEMSolver<dim>::can_predict_move() const
+  {
+    // Not with a fluid (its force, drag and added mass are set between the steps), not
+    // before the arrays of the grains are rebuilt, nor while grains are poured.
+    return fluid_force == numbers::invalid_unsigned_int &&
+           added_mass == numbers::invalid_unsigned_int &&
+           drag_coefficient == numbers::invalid_unsigned_int && !fixed_grains && !needs_rebuild &&
+           !particles.pouring();
   }
 
 
@@ -1599,6 +1647,14 @@ namespace vofdem
     statistics.add("max_overlap", sums.largest(first + 6));
     statistics.add_integer("dem_list_rebuilds", n_rebuilds);
     statistics.add_integer("sleeping", static_cast<unsigned long long>(sums.value(first + 5)));
+    // (every rank takes the same decision: the same global value, or none)
+    if (can_predict_move())
+      {
+        predicted_move = sums.largest(first + 7);
+        predicted_dt   = dt_step;
+      }
+    else
+      predicted_move = -1;
   }
 
   template class DEMSolver<2>;

@@ -271,7 +271,23 @@ namespace vofdem
 
     // the terms of the statistics sums: rotational energy, then the velocity components
     /** Sets this solver adds to the particle system's statistics sums. */
-    static constexpr unsigned int n_statistic_sets = 7;
+    static constexpr unsigned int n_statistic_sets = 8;
+    /**
+     * The largest squared distance from its place at the last rebuild that a grain will
+     * have after the next step's drift, over all ranks, computed with the statistics (the
+     * drift x + dt (v + dt F / 2m) is known at the end of a step): the next step then
+     * decides on a rebuild without a collective of its own. Negative when not known
+     * (a coupled scene, whose fluid forces and added mass change between the steps).
+     */
+    double predicted_move = -1;
+    /** The step the prediction is for. */
+    double predicted_dt = 0;
+    /** Whether the statistics predict the next step's largest move (the same on all ranks). */
+    bool
+    can_predict_move() const;
+    /** Velocity component c of local grain k after half a step of dt (velocity Verlet). */
+    double
+    kicked_velocity(unsigned int k, const double *props, unsigned int c, double dt) const;
     void
     fill_statistics(GridSums &sums);
     void
