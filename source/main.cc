@@ -6,6 +6,7 @@
 #include <vofdem/core/scene.h>
 #include <vofdem/core/simulation.h>
 
+#include <cstdlib>
 #include <iostream>
 #include <string>
 
@@ -38,9 +39,35 @@ namespace
 
 
 
+namespace
+{
+  /**
+   * Open MPI started without mpirun (a singleton) launches a support daemon and probes
+   * UCX in MPI_Init: 0.35 s of every serial run on this machine, more than a small scene
+   * takes. A serial vofdem never spawns processes: it asks for an isolated singleton
+   * with the ob1 messaging layer (0.03 s), unless the environment sets either already.
+   */
+  void
+  quick_singleton_start()
+  {
+#ifdef OPEN_MPI
+    const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr ||
+                          std::getenv("PMIX_RANK") != nullptr || std::getenv("PMI_RANK") != nullptr;
+    if (!launched)
+      {
+        setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
+        setenv("OMPI_MCA_pml", "ob1", 0);
+      }
+#endif
+  }
+} // namespace
+
+
+
 int
 main(int argc, char **argv)
 {
+  quick_singleton_start();
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv);
   const MPI_Comm                           comm = MPI_COMM_WORLD;
   const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
