@@ -849,6 +849,14 @@ namespace vofdem
               wall_contacts.push_back(c);
             }
       }
+    // The pairs of two local grains first (in their order): their forces are computed
+    // while the ghosts' state of the step is in transit.
+    n_local_pairs = std::stable_partition(pairs.begin(),
+                                          pairs.end(),
+                                          [](const Pair &p) {
+                                            return p.j_local;
+                                          }) -
+                    pairs.begin();
     // (after the pair list: only the ghosts in a pair need their state each step)
     setup_ghost_exchange();
     needs_rebuild = false;
@@ -890,38 +898,34 @@ namespace vofdem
     t_.resize(n_local);
     asleep_.resize(n);
     wake_.resize(n_local);
-    for (unsigned int k = 0; k < n; ++k)
+    for (unsigned int k = 0; k < n_local; ++k)
       {
         const double *props = properties_of[k];
-        if (k < n_local)
-          {
-            x_[k]      = to3<dim>(*location_of[k]);
-            v_[k]      = slot(props, velocity);
-            w_[k]      = slot(props, omega);
-            asleep_[k] = sleeping && props[quiet] >= sleep_time;
-          }
-        else
-          {
-            // a ghost: its state of this step from exchange_ghost_state()
-            const double *g = &ghost_state[ghost_values * (k - n_local)];
-            x_[k]           = Vector3({g[0], g[1], g[2]});
-            v_[k]           = Vector3({g[3], g[4], g[5]});
-            w_[k]           = Vector3({g[6], g[7], g[8]});
-            asleep_[k]      = sleeping && g[9] >= sleep_time;
-          }
-        if (k < n_local)
-          {
-            // gravity, and the force of the fluid when the coupling set one
-            f_[k] = m_[k] * gravity;
-            if (fluid_force != numbers::invalid_unsigned_int)
-              f_[k] += slot(props, fluid_force);
-            // `Fluid forces in sub-steps = updated`: the drag at the velocity of now
-            // (gamma is 0 with `held`, whose drag is in fluid_force).
-            if (drag_coefficient != numbers::invalid_unsigned_int && props[drag_coefficient] > 0)
-              f_[k] += props[drag_coefficient] * (slot(props, drag_velocity) - v_[k]);
-            t_[k] = Vector3();
-          }
+        x_[k]               = to3<dim>(*location_of[k]);
+        v_[k]               = slot(props, velocity);
+        w_[k]               = slot(props, omega);
+        asleep_[k]          = sleeping && props[quiet] >= sleep_time;
+        // gravity, and the force of the fluid when the coupling set one
+        f_[k] = m_[k] * gravity;
+        if (fluid_force != numbers::invalid_unsigned_int)
+          f_[k] += slot(props, fluid_force);
+        // `Fluid forces in sub-steps = updated`: the drag at the velocity of now
+        // (gamma is 0 with `held`, whose drag is in fluid_force).
+        if (drag_coefficient != numbers::invalid_unsigned_int && props[drag_coefficient] > 0)
+          f_[k] += props[drag_coefficient] * (slot(props, drag_velocity) - v_[k]);
+        t_[k] = Vector3();
       }
+    // the ghosts: their state of this step from the ghost exchange
+    const auto gather_ghosts = [&]() {
+      for (unsigned int k = n_local; k < n; ++k)
+        {
+          const double *g = &ghost_state[ghost_values * (k - n_local)];
+          x_[k]           = Vector3({g[0], g[1], g[2]});
+          v_[k]           = Vector3({g[3], g[4], g[5]});
+          w_[k]           = Vector3({g[6], g[7], g[8]});
+          asleep_[k]      = sleeping && g[9] >= sleep_time;
+        }
+    };
     std::fill(wake_.begin(), wake_.end(), 0);
 
     // Laws whose coefficients depend on R* and m* only are evaluated once per
@@ -948,66 +952,79 @@ namespace vofdem
         return Law::coefficients(mp, r_eff, m_eff, overlap);
     };
 
-    for (auto &p : pairs)
+    // The pairs of two local grains while the ghosts' state travels, then the rest.
+    for (unsigned int phase = 0; phase < 2; ++phase)
       {
-        const unsigned int i = p.i, j = p.j;
-        if (asleep_[i] & asleep_[j])
+        if (phase == 1)
           {
-            // Two sleeping grains: the contact stays as it was (history kept),
-            // and still counts.
-            const double reach = r_[i] + r_[j];
-            if ((x_[j] - x_[i]).norm_square() < reach * reach && (p.j_local || p.id_i < p.id_j))
+            TimerOutput::Scope scope(context.timer, "dem: ghost update");
+            end_ghost_exchange();
+            gather_ghosts();
+          }
+        const std::size_t first = phase == 0 ? 0 : n_local_pairs;
+        const std::size_t last  = phase == 0 ? n_local_pairs : pairs.size();
+        for (std::size_t q = first; q < last; ++q)
+          {
+            Pair              &p = pairs[q];
+            const unsigned int i = p.i, j = p.j;
+            if (asleep_[i] & asleep_[j])
+              {
+                // Two sleeping grains: the contact stays as it was (history kept),
+                // and still counts.
+                const double reach = r_[i] + r_[j];
+                if ((x_[j] - x_[i]).norm_square() < reach * reach && (p.j_local || p.id_i < p.id_j))
+                  ++n_contacts;
+                continue;
+              }
+            const Vector3 d     = x_[j] - x_[i];
+            const double  reach = r_[i] + r_[j];
+            const double  d2    = d.norm_square();
+            if (d2 >= reach * reach)
+              {
+                // Not touching (most list entries): no square root, and the
+                // history only written when there is one to clear.
+                if (p.history[0] != 0 || p.history[1] != 0 || p.history[2] != 0)
+                  p.history = Vector3();
+                continue;
+              }
+            const double  distance = std::sqrt(d2);
+            const double  overlap  = reach - distance;
+            const Vector3 n        = d / distance;
+            const double  arm_i = r_[i] - 0.5 * overlap, arm_j = r_[j] - 0.5 * overlap;
+            const Vector3 u = v_[i] - v_[j] + cross_product_3d(arm_i * w_[i] + arm_j * w_[j], n);
+            const double  r_eff         = r_[i] * r_[j] / (r_[i] + r_[j]);
+            const double  m_eff         = m_[i] * m_[j] / (m_[i] + m_[j]);
+            const DEM::MaterialPair &mp = pairs_table[mat_[i] * n_materials + mat_[j]];
+            const DEM::ContactForce  c = DEM::contact_force(coefficients(mp, r_eff, m_eff, overlap),
+                                                           mp,
+                                                           r_eff,
+                                                           n,
+                                                           overlap,
+                                                           u,
+                                                           w_[i] - w_[j],
+                                                           p.history,
+                                                           dt,
+                                                           arm_i,
+                                                           arm_j);
+            f_[i] += c.force_on_i;
+            t_[i] += c.torque_on_i;
+            if (p.j_local)
+              {
+                f_[j] -= c.force_on_i;
+                t_[j] += c.torque_on_j;
+              }
+            // An awake grain that moves wakes the sleeping grain it touches (on
+            // the sleeper's rank, which computes the same pair).
+            if (asleep_[i] && !asleep_[j] && v_[j].norm_square() > sleep_velocity * sleep_velocity)
+              wake_[i] = 1;
+            if (asleep_[j] && p.j_local && !asleep_[i] &&
+                v_[i].norm_square() > sleep_velocity * sleep_velocity)
+              wake_[j] = 1;
+            // A pair across ranks is computed on both: count it on one.
+            if (p.j_local || p.id_i < p.id_j)
               ++n_contacts;
-            continue;
+            max_overlap = std::max(max_overlap, overlap);
           }
-        const Vector3 d     = x_[j] - x_[i];
-        const double  reach = r_[i] + r_[j];
-        const double  d2    = d.norm_square();
-        if (d2 >= reach * reach)
-          {
-            // Not touching (most list entries): no square root, and the
-            // history only written when there is one to clear.
-            if (p.history[0] != 0 || p.history[1] != 0 || p.history[2] != 0)
-              p.history = Vector3();
-            continue;
-          }
-        const double  distance = std::sqrt(d2);
-        const double  overlap  = reach - distance;
-        const Vector3 n        = d / distance;
-        const double  arm_i = r_[i] - 0.5 * overlap, arm_j = r_[j] - 0.5 * overlap;
-        const Vector3 u     = v_[i] - v_[j] + cross_product_3d(arm_i * w_[i] + arm_j * w_[j], n);
-        const double  r_eff = r_[i] * r_[j] / (r_[i] + r_[j]);
-        const double  m_eff = m_[i] * m_[j] / (m_[i] + m_[j]);
-        const DEM::MaterialPair &mp = pairs_table[mat_[i] * n_materials + mat_[j]];
-        const DEM::ContactForce  c  = DEM::contact_force(coefficients(mp, r_eff, m_eff, overlap),
-                                                       mp,
-                                                       r_eff,
-                                                       n,
-                                                       overlap,
-                                                       u,
-                                                       w_[i] - w_[j],
-                                                       p.history,
-                                                       dt,
-                                                       arm_i,
-                                                       arm_j);
-        f_[i] += c.force_on_i;
-        t_[i] += c.torque_on_i;
-        if (p.j_local)
-          {
-            f_[j] -= c.force_on_i;
-            t_[j] += c.torque_on_j;
-          }
-        // An awake grain that moves wakes the sleeping grain it touches (on
-        // the sleeper's rank, which computes the same pair).
-        if (asleep_[i] && !asleep_[j] && v_[j].norm_square() > sleep_velocity * sleep_velocity)
-          wake_[i] = 1;
-        if (asleep_[j] && p.j_local && !asleep_[i] &&
-            v_[i].norm_square() > sleep_velocity * sleep_velocity)
-          wake_[j] = 1;
-        // A pair across ranks is computed on both: count it on one.
-        if (p.j_local || p.id_i < p.id_j)
-          ++n_contacts;
-        max_overlap = std::max(max_overlap, overlap);
       }
 
     for (auto &c : wall_contacts)
@@ -1165,12 +1182,12 @@ namespace vofdem
 
   template <int dim>
   void
-  DEMSolver<dim>::exchange_ghost_state()
+  DEMSolver<dim>::begin_ghost_exchange()
   {
     if (ghost_communicator == MPI_COMM_NULL)
       return; // one rank: no ghosts
-    const int                tag = 1;
-    std::vector<MPI_Request> requests(send_peers.size() + receive_peers.size());
+    const int tag = 1;
+    ghost_requests.resize(send_peers.size() + receive_peers.size());
     for (unsigned int p = 0; p < receive_peers.size(); ++p)
       {
         const int ierr = MPI_Irecv(receive_buffers[p].data(),
@@ -1179,7 +1196,7 @@ namespace vofdem
                                    receive_peers[p],
                                    tag,
                                    ghost_communicator,
-                                   &requests[p]);
+                                   &ghost_requests[p]);
         AssertThrowMPI(ierr);
       }
     for (unsigned int p = 0; p < send_peers.size(); ++p)
@@ -1196,11 +1213,23 @@ namespace vofdem
                                    send_peers[p],
                                    tag,
                                    ghost_communicator,
-                                   &requests[receive_peers.size() + p]);
+                                   &ghost_requests[receive_peers.size() + p]);
         AssertThrowMPI(ierr);
       }
-    const int ierr = MPI_Waitall(requests.size(), requests.data(), MPI_STATUSES_IGNORE);
+    ghost_exchange_pending = true;
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::end_ghost_exchange()
+  {
+    if (!ghost_exchange_pending)
+      return; // none in flight (one rank, or the lists were just rebuilt)
+    const int ierr = MPI_Waitall(ghost_requests.size(), ghost_requests.data(), MPI_STATUSES_IGNORE);
     AssertThrowMPI(ierr);
+    ghost_exchange_pending = false;
     for (unsigned int p = 0; p < receive_peers.size(); ++p)
       {
         const double *b = receive_buffers[p].data();
@@ -1279,7 +1308,7 @@ namespace vofdem
     else
       {
         TimerOutput::Scope scope(context.timer, "dem: ghost update");
-        exchange_ghost_state();
+        begin_ghost_exchange();
       }
 
     compute_forces();

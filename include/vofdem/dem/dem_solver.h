@@ -259,9 +259,19 @@ namespace vofdem
     void
     pack_ghost_values(const unsigned int k, double *out) const;
 
-    /** Send the state of the local grains others hold as ghosts, receive ours (collective). */
+    /**
+     * Send the state of the local grains others hold as ghosts and post the receives of
+     * ours (non-blocking: the forces of the pairs of two local grains are computed
+     * meanwhile); end_ghost_exchange() waits for them and fills ghost_state.
+     */
     void
-    exchange_ghost_state();
+    begin_ghost_exchange();
+    void
+                             end_ghost_exchange();
+    std::vector<MPI_Request> ghost_requests;
+    bool                     ghost_exchange_pending = false;
+    /** pairs[0, n_local_pairs) are of two local grains, the rest with a ghost. */
+    std::size_t n_local_pairs = 0;
 
     // statistics of the last force computation
     unsigned long long n_contacts  = 0;
