@@ -45,7 +45,7 @@ namespace
    * Open MPI started without mpirun (a singleton) launches a support daemon and probes
    * UCX in MPI_Init: 0.35 s of every serial run on this machine, more than a small scene
    * takes. A serial vofdem never spawns processes: it asks for an isolated singleton
-   * with the ob1 messaging layer (0.03 s), unless the environment sets either already.
+   * with the ob1 messaging layer (0.03 s), unless the environment sets these already.
    */
   void
   quick_singleton_start()
@@ -57,6 +57,9 @@ namespace
       {
         setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
         setenv("OMPI_MCA_pml", "ob1", 0);
+        // (isolated singletons share one session directory, which the shared file
+        // pointers of the `sm` component would use for the checkpoints' MPI-IO)
+        setenv("OMPI_MCA_sharedfp", "^sm", 0);
       }
 #endif
   }
