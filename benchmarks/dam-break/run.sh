@@ -44,6 +44,18 @@ for M in 3 4 5; do
     "  set Indicators = interface" "  subsection Interface indicator" "    set Band = 8" \
     "  end" "end"
 done
+# The cheapest runs that meet the RMS target, against interFoam's wall time: the band at
+# a/8 or a/16 4 cells wide, a/2 cells away from it, CFL 1 with dt capped at 4e-3 s (twice
+# the shipped cap), Newton to 1e-4.
+for M in 3 4; do
+  run adaptive${M}_fast "subsection Mesh" "  set Initial global refinement = 1" "end" \
+    "subsection Adaptivity" "  set Frequency = 5" "  set Initial cycles = $((M + 1))" \
+    "  set Minimum level = 1" "  set Maximum level = $M" "  set Strategy = threshold" \
+    "  set Indicators = interface" "  subsection Interface indicator" "    set Band = 4" \
+    "  end" "end" "subsection Simulation control" "  set Time step = 4e-3" "end" \
+    "subsection Fluid" "  set Maximum CFL = 1" "  subsection Nonlinear solver" \
+    "    set Tolerance = 1e-4" "    set Maximum iterations = 50" "  end" "end"
+done
 # Stability: a/8 at CFL 0.25, 0.5, 1, 2 (dt no longer capped by `Time step`).
 for C in 0.25 0.5 1 2; do
   run cfl$C "subsection Mesh" "  set Initial global refinement = 3" "end" \
@@ -62,5 +74,6 @@ fi
   $OUT/level2/statistics.csv $OUT/level3/statistics.csv $OUT/level4/statistics.csv \
   $OUT/level5/statistics.csv $OUT/strong3/statistics.csv $OUT/strong4/statistics.csv \
   $OUT/adaptive3/statistics.csv $OUT/adaptive4/statistics.csv $OUT/adaptive5/statistics.csv \
+  $OUT/adaptive3_fast/statistics.csv $OUT/adaptive4_fast/statistics.csv \
   $OUT/cfl0.25/statistics.csv $OUT/cfl0.5/statistics.csv $OUT/cfl1/statistics.csv \
   $OUT/cfl2/statistics.csv $PEERS

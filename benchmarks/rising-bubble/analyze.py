@@ -16,7 +16,10 @@ def key_values(path):
     c = [float(r["circularity"]) for r in rows]
     y = [float(r["bubble_center_y"]) for r in rows]
     iv = max(range(len(v)), key=lambda i: v[i])
-    ic = min(range(1, len(c)), key=lambda i: c[i])
+    # The minimum of the circularity's dip (t <= 2.5, the reference's is at 1.90): at coarse
+    # resolutions the measured value falls again late, when the contour counts the thin air
+    # filaments shed by the bubble's skirt.
+    ic = min((i for i in range(1, len(c)) if t[i] <= 2.5), key=lambda i: c[i])
     return rows, {"v_max": v[iv], "t_v_max": t[iv], "c_min": c[ic], "t_c_min": t[ic],
                   "y_c3": y[-1] if abs(t[-1] - 3) < 1e-9 else float("nan")}
 
