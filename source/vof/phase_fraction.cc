@@ -1,5 +1,6 @@
 // The water phase fraction (seed eq. 3): face fluxes made discretely conservative, upwind
 // plus Zalesak-limited central and compression fluxes, mixture properties for the fluid.
+#include <deal.II/base/bounding_box.h>
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/timer.h>
@@ -41,8 +42,10 @@
 #include <vofdem/vof/phase_fraction.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -106,7 +109,11 @@ namespace vofdem
     std::map<types::boundary_id, std::unique_ptr<FunctionParser<dim>>> boundary_alpha;
     types::boundary_id front_boundary = numbers::invalid_boundary_id;
     double             front_origin   = 0;
-    FluidSolver<dim>  *fluid          = nullptr;
+    // `Surface elevation points`: the horizontal coordinates of each vertical probe line,
+    // and per mesh the owned cells whose bounding box it crosses
+    std::vector<std::array<double, 2>>     elevation_points;
+    std::vector<std::vector<unsigned int>> elevation_cells;
+    FluidSolver<dim>                      *fluid = nullptr;
 
     // per active cell (owned and ghost; artificial cells unused)
     std::vector<unsigned int> owned_cells, ghost_cells;
@@ -371,6 +378,14 @@ namespace vofdem
                       "0",
                       Patterns::Double(),
                       "x of the wall the front is measured from (m).");
+    prm.declare_entry("Surface elevation points",
+                      "",
+                      Patterns::Anything(),
+                      "Vertical lines along which the free-surface elevation is written "
+                      "(columns surface_elevation_1, _2, ...: the highest alpha_1 = 0.5 "
+                      "crossing, water below, interpolated between the centres of the cells "
+                      "the line passes): x in 2D, `x, y` in 3D, separated by `;`; empty: "
+                      "none.");
     prm.enter_subsection("Initial phase fraction");
     declare_function(prm, "0", "alpha_1 at t = 0, in [0, 1] (1 water, 0 air).");
     prm.leave_subsection();
@@ -454,6 +469,24 @@ namespace vofdem
     if (!front.empty())
       d.front_boundary = context.boundaries.id(front, "Front boundary` in `" + where);
     d.front_origin = prm.get_double("Front origin");
+    d.elevation_points.clear();
+    for (const auto &item : split_and_trim(prm.get("Surface elevation points"), ';'))
+      {
+        const auto            numbers = split_and_trim(item, ',');
+        std::array<double, 2> point{{0., 0.}};
+        bool                  good = numbers.size() == dim - 1;
+        for (unsigned int c = 0; good && c < dim - 1; ++c)
+          {
+            char *end = nullptr;
+            point[c]  = std::strtod(numbers[c].c_str(), &end);
+            good      = end != numbers[c].c_str() && *end == '\0' && std::isfinite(point[c]);
+          }
+        check_input(good,
+                    "`Surface elevation points` in `" + where + "`: '" + item + "' is not " +
+                      (dim == 2 ? "an x coordinate" : "a pair `x, y`") +
+                      " (the lines are vertical; separate them with `;`).");
+        d.elevation_points.push_back(point);
+      }
     prm.enter_subsection("Initial phase fraction");
     d.initial = parse_function<dim>(prm, 1, where + " / subsection Initial phase fraction");
     prm.leave_subsection();
@@ -600,6 +633,23 @@ namespace vofdem
         for (const unsigned int f : cell->face_indices())
           if (cell->at_boundary(f) && cell->face(f)->boundary_id() == d.front_boundary)
             d.on_front[k] = 1;
+      }
+
+    // The owned cells each elevation line passes (by bounding box, half-open in the
+    // horizontal directions so that a line on a face counts one column of cells).
+    d.elevation_cells.assign(d.elevation_points.size(), {});
+    for (const unsigned int k : d.owned_cells)
+      {
+        const BoundingBox<dim> box = d.cells[k]->bounding_box();
+        for (unsigned int e = 0; e < d.elevation_points.size(); ++e)
+          {
+            bool inside = true;
+            for (unsigned int c = 0; c < dim - 1; ++c)
+              inside = inside && box.get_boundary_points().first[c] <= d.elevation_points[e][c] &&
+                       d.elevation_points[e][c] < box.get_boundary_points().second[c];
+            if (inside)
+              d.elevation_cells[e].push_back(k);
+          }
       }
 
     // Faces, each once.
@@ -1448,6 +1498,34 @@ namespace vofdem
         front = Utilities::MPI::max(front, context.mpi_communicator);
         statistics.add("front_position",
                        front == -std::numeric_limits<double>::max() ? 0. : front - d.front_origin);
+      }
+    for (unsigned int e = 0; e < d.elevation_points.size(); ++e)
+      {
+        // The column of cells on the line, from all ranks, by height of the centres.
+        std::vector<std::pair<double, double>> mine;
+        for (const unsigned int k : d.elevation_cells[e])
+          mine.emplace_back(d.centroid[k][dim - 1], d.alpha[k]);
+        std::vector<std::pair<double, double>> column;
+        for (const auto &part : Utilities::MPI::all_gather(context.mpi_communicator, mine))
+          column.insert(column.end(), part.begin(), part.end());
+        std::sort(column.begin(), column.end());
+        // The highest crossing from water (>= 0.5) below to air above; a column all of
+        // water gives its highest centre, one without water its lowest.
+        double elevation = column.empty() ? 0. : column.front().first;
+        if (!column.empty() && column.back().second >= 0.5)
+          elevation = column.back().first;
+        else
+          for (std::size_t i = column.size(); i-- > 1;)
+            {
+              const auto &[y0, a0] = column[i - 1];
+              const auto &[y1, a1] = column[i];
+              if (a0 >= 0.5 && a1 < 0.5)
+                {
+                  elevation = y0 + (a0 - 0.5) / (a0 - a1) * (y1 - y0);
+                  break;
+                }
+            }
+        statistics.add("surface_elevation_" + std::to_string(e + 1), elevation);
       }
   }
 
