@@ -54,6 +54,7 @@ vofdem_error_test(bad_input/coupling_refinement_limit PRM bad_input/coupling_ref
 vofdem_error_test(bad_input/vof_initial_outside PRM bad_input/vof_initial_outside.prm MESSAGE "`subsection Initial phase fraction`" "outside [0, 1]")
 vofdem_error_test(bad_input/vof_compression_negative PRM bad_input/vof_compression_negative.prm MESSAGE "`Compression coefficient`" "must be >= 0")
 vofdem_error_test(bad_input/vof_elevation_point PRM bad_input/vof_elevation_point.prm MESSAGE "`Surface elevation points`" "is not an x coordinate")
+vofdem_error_test(bad_input/vof_elevation_outside PRM bad_input/vof_elevation_outside.prm MESSAGE "`Surface elevation points`" "passes no cell of the mesh")
 vofdem_error_test(bad_input/vof_density_zero PRM bad_input/vof_density_zero.prm MESSAGE "`Air density`" "must be greater than zero")
 vofdem_error_test(bad_input/vof_without_fluid PRM bad_input/vof_without_fluid.prm MESSAGE "`Velocity = fluid`" "has no fluid")
 vofdem_error_test(bad_input/interface_without_vof PRM bad_input/interface_without_vof.prm MESSAGE "`Indicators = interface`" "no phase fraction")

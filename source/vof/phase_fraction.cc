@@ -651,6 +651,19 @@ namespace vofdem
               d.elevation_cells[e].push_back(k);
           }
       }
+    for (unsigned int e = 0; e < d.elevation_points.size(); ++e)
+      {
+        const unsigned int found =
+          Utilities::MPI::sum(static_cast<unsigned int>(d.elevation_cells[e].size()),
+                              context.mpi_communicator);
+        std::ostringstream where;
+        where << d.elevation_points[e][0];
+        if (dim == 3)
+          where << ", " << d.elevation_points[e][1];
+        check_input(found > 0,
+                    "`Surface elevation points` in `subsection VOF`: the line at " + where.str() +
+                      " passes no cell of the mesh; give lines inside the domain.");
+      }
 
     // Faces, each once.
     d.faces.clear();
