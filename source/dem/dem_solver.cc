@@ -1245,16 +1245,13 @@ namespace vofdem
 
   template <int dim>
   inline double
-  DEMSolver<dim>::kicked_velocity(const unsigned int k,
-                                  const double      *props,
-                                  const unsigned int c,
-                                  const double       dt) const
+  DEMSolver<dim>::half_kick(const unsigned int k, const double *props, const double dt) const
   {
     // with the coupling's virtual mass, the fluid carried along adds to the inertia
     const double m = m_[k];
     const double m_translation =
       added_mass != numbers::invalid_unsigned_int ? m + props[added_mass] : m;
-    return props[velocity + c] + 0.5 * dt / m_translation * props[force + c];
+    return 0.5 * dt / m_translation;
   }
 
 
@@ -1270,9 +1267,10 @@ namespace vofdem
       const double m = m_[k];
       const double d = 2 * r_[k];
       const double I = 0.1 * m * d * d;
+      const double h = half_kick(k, props, dt);
       for (unsigned int c = 0; c < 3; ++c)
         {
-          props[velocity + c] = kicked_velocity(k, props, c, dt);
+          props[velocity + c] += h * props[force + c];
           props[omega + c] += 0.5 * dt / I * props[torque + c];
         }
     };
@@ -1637,9 +1635,10 @@ namespace vofdem
           const double *props = properties_of[k];
           if (sleeping && props[quiet] >= sleep_time)
             continue;
-          Vector3 x = to3<dim>(*location_of[k]);
+          Vector3      x = to3<dim>(*location_of[k]);
+          const double h = half_kick(k, props, dt_step);
           for (unsigned int c = 0; c < 3; ++c)
-            x[c] += dt_step * kicked_velocity(k, props, c, dt_step);
+            x[c] += dt_step * (props[velocity + c] + h * props[force + c]);
           move = std::max(move, (x - position_at_rebuild[k]).norm_square());
         }
     set[1 + dim + 7][0] = move;

@@ -545,11 +545,11 @@ namespace vofdem
     // Scratch for one cell.
     struct ScratchData
     {
-      std::vector<Tensor<1, dim>> u, u_old, u_older, grad_p, phi, lap_phi, grad_div_phi, grad_psi,
+      std::vector<Tensor<1, dim>> u, u_old, u_older, grad_p, phi, lap_phi, grad_div_phi, shape_grad,
         face_traction;
       std::vector<Tensor<3, dim>> hess_u;
       std::vector<Tensor<2, dim>> grad_u, grad_phi;
-      std::vector<double>         p, div_u, div_phi, psi;
+      std::vector<double>         p, div_u, shape_value, shape_grad_u, psi;
       Vector<double>              local_present, local_old, local_older;
 
       void
@@ -563,10 +563,11 @@ namespace vofdem
         grad_u.resize(n_q);
         p.resize(n_q);
         div_u.resize(n_q);
-        for (auto *v : {&phi, &lap_phi, &grad_div_phi, &grad_psi, &face_traction})
+        for (auto *v : {&phi, &lap_phi, &grad_div_phi, &shape_grad, &face_traction})
           v->resize(n_dofs);
         grad_phi.resize(n_dofs);
-        div_phi.resize(n_dofs);
+        shape_value.resize(n_dofs);
+        shape_grad_u.resize(n_dofs);
         psi.resize(n_dofs);
         local_present.reinit(n_dofs);
         local_old.reinit(n_dofs);
@@ -1458,8 +1459,9 @@ namespace vofdem
 
     // (the Jacobian's per-shape-function values: N_i, grad N_i, grad N_i . u, and the
     // Laplacian and grad div of a velocity function)
-    auto &lap_phi = sd.lap_phi, &grad_div_phi = sd.grad_div_phi, &grad_psi = sd.grad_psi;
-    auto &div_phi = sd.div_phi, &psi = sd.psi;
+    auto &lap_phi = sd.lap_phi, &grad_div_phi = sd.grad_div_phi;
+    auto &shape_value = sd.shape_value, &shape_grad_u = sd.shape_grad_u;
+    auto &shape_grad = sd.shape_grad;
 
     const double h  = element_size<dim>(cell->measure(), velocity_degree);
     const double dt = context.time.dt;
@@ -1568,9 +1570,9 @@ namespace vofdem
         for (unsigned int i = 0; i < n_dofs; ++i)
           {
             const unsigned int c = shape_component[i];
-            psi[i]               = fe_values.shape_value(i, q);
-            grad_psi[i]          = fe_values.shape_grad(i, q);
-            div_phi[i]           = grad_psi[i] * u[q]; // (here: grad N_i . u)
+            shape_value[i]       = fe_values.shape_value(i, q);
+            shape_grad[i]        = fe_values.shape_grad(i, q);
+            shape_grad_u[i]      = shape_grad[i] * u[q];
             if (second_derivatives && c < dim)
               {
                 const Tensor<2, dim> hess = fe_values.shape_hessian(i, q);
@@ -1587,8 +1589,8 @@ namespace vofdem
             // Derivatives of the strong residuals in direction of shape function j.
             const unsigned int    cj  = shape_component[j];
             const bool            vj  = cj < dim;
-            const double          Nj  = psi[j];
-            const Tensor<1, dim> &gNj = grad_psi[j];
+            const double          Nj  = shape_value[j];
+            const Tensor<1, dim> &gNj = shape_grad[j];
             Tensor<1, dim>        phi_j;
             Tensor<2, dim>        grad_phi_j;
             double                div_phi_j = 0, psi_j = 0;
@@ -1632,8 +1634,8 @@ namespace vofdem
             for (unsigned int i = 0; i < n_dofs; ++i)
               {
                 const unsigned int    c  = shape_component[i];
-                const double          N  = psi[i];
-                const Tensor<1, dim> &gN = grad_psi[i];
+                const double          N  = shape_value[i];
+                const Tensor<1, dim> &gN = shape_grad[i];
                 double                a;
                 if (c < dim)
                   {
@@ -1642,7 +1644,7 @@ namespace vofdem
                         tau_c * dR_c * gN[c];
                     if (equal_order)
                       {
-                        a += tau_m * div_phi[i] * dR_m[c];
+                        a += tau_m * shape_grad_u[i] * dR_m[c];
                         if (newton && vj)
                           a += tau_m * gN[cj] * Nj * R_m[c];
                       }

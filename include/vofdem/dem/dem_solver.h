@@ -295,9 +295,10 @@ namespace vofdem
     /** Whether the statistics predict the next step's largest move (the same on all ranks). */
     bool
     can_predict_move() const;
-    /** Velocity component c of local grain k after half a step of dt (velocity Verlet). */
+    /** dt / 2m of local grain k (m with the added mass): half a velocity Verlet kick is
+     * v += half_kick() F, the same bits in step() and in the move's prediction. */
     double
-    kicked_velocity(unsigned int k, const double *props, unsigned int c, double dt) const;
+    half_kick(unsigned int k, const double *props, double dt) const;
     void
     fill_statistics(GridSums &sums);
     void
