@@ -124,7 +124,6 @@ namespace vofdem
   Simulation<dim>::Simulation(ParameterHandler &prm, const MPI_Comm comm)
       : mpi_communicator(comm)
       , pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0)
-      , timer(pcout, TimerOutput::never, TimerOutput::wall_times)
       // Mesh reconstruction after repartitioning keeps the cell order
       // reproducible across checkpoint/resume. No deal.II smoothing: p4est
       // enforces the 2:1 balance itself, and local smoothing near partition
@@ -343,7 +342,7 @@ namespace vofdem
   void
   Simulation<dim>::change_mesh(const bool refine)
   {
-    TimerOutput::Scope scope(timer, refine ? "mesh adaptation" : "repartition");
+    SectionTimer::Scope scope(timer, refine ? "mesh adaptation" : "repartition");
     if (particles)
       particles->update_cell_work(); // for `Contact weight`
     for (auto *p : physics)
@@ -364,7 +363,7 @@ namespace vofdem
   {
     bool flagged;
     {
-      TimerOutput::Scope scope(timer, "refinement indicators");
+      SectionTimer::Scope scope(timer, "refinement indicators");
       flagged = adaptivity.flag_cells(context());
     }
     if (flagged)
@@ -445,7 +444,7 @@ namespace vofdem
   void
   Simulation<dim>::add_statistics_row()
   {
-    TimerOutput::Scope scope(timer, "statistics");
+    SectionTimer::Scope scope(timer, "statistics");
     statistics.add_integer("step", time.step);
     statistics.add("time", time.time);
     statistics.add("dt", time.dt);
@@ -480,7 +479,7 @@ namespace vofdem
   {
     if (last_output_step == time.step)
       return;
-    TimerOutput::Scope scope(timer, "output");
+    SectionTimer::Scope scope(timer, "output");
     last_output_step = time.step;
     if (output.write_fields)
       {
@@ -534,7 +533,8 @@ namespace vofdem
   void
   Simulation<dim>::write_checkpoint()
   {
-    TimerOutput::Scope scope(timer, "checkpoint");
+    SectionTimer::Scope scope(timer, "checkpoint");
+    statistics.flush(); // (a resume from this checkpoint keeps the rows up to it)
     checkpoint_slot = 1 - checkpoint_slot;
     const fs::path dir =
       fs::path(output.directory) / ("checkpoint-" + std::to_string(checkpoint_slot));
@@ -593,8 +593,8 @@ namespace vofdem
   void
   Simulation<dim>::read_checkpoint()
   {
-    TimerOutput::Scope scope(timer, "checkpoint");
-    unsigned int       slot = 0;
+    SectionTimer::Scope scope(timer, "checkpoint");
+    unsigned int        slot = 0;
     {
       std::ifstream pointer(fs::path(output.directory) / "checkpoint.last");
       pointer >> slot;
@@ -661,8 +661,24 @@ namespace vofdem
   {
     if (Utilities::MPI::this_mpi_process(mpi_communicator) != 0 || last_progress_step == time.step)
       return;
-    const double elapsed  = wall_time();
     const double fraction = control.end_time > 0 ? time.time / control.end_time : 1.;
+    // Whether a line is due, before it is composed (this runs every step).
+    bool         due      = last;
+    unsigned int decile   = progress_decile;
+    const bool   terminal = control.progress_every == 0 && isatty(STDOUT_FILENO);
+    if (control.progress_every > 0)
+      due = due || time.step % control.progress_every == 0;
+    else if (terminal)
+      due = true;
+    else
+      {
+        decile = static_cast<unsigned int>(std::floor(10 * fraction + 1e-9));
+        due    = due || decile > progress_decile;
+      }
+    if (!due)
+      return;
+
+    const double elapsed = wall_time();
     // ETA from the pace of this run (which may have resumed midway).
     const double       done = control.end_time > run_start_time ?
                                 (time.time - run_start_time) / (control.end_time - run_start_time) :
@@ -673,25 +689,13 @@ namespace vofdem
          << " s  dt = " << std::setprecision(3) << time.dt << " s  wall " << format_seconds(elapsed)
          << "  ETA " << format_seconds(eta);
 
-    if (control.progress_every > 0)
-      {
-        if (time.step % control.progress_every == 0 || last)
-          {
-            std::cout << line.str() << std::endl;
-            last_progress_step = time.step;
-          }
-      }
-    else if (isatty(STDOUT_FILENO))
+    if (terminal)
       std::cout << '\r' << line.str() << "    " << (last ? "\n" : "") << std::flush;
     else
       {
-        const unsigned int decile = static_cast<unsigned int>(std::floor(10 * fraction + 1e-9));
-        if (decile > progress_decile || last)
-          {
-            progress_decile    = decile;
-            last_progress_step = time.step;
-            std::cout << line.str() << std::endl;
-          }
+        progress_decile    = decile;
+        last_progress_step = time.step;
+        std::cout << line.str() << std::endl;
       }
   }
 
@@ -713,7 +717,7 @@ namespace vofdem
     else
       {
         {
-          TimerOutput::Scope scope(timer, "setup");
+          SectionTimer::Scope scope(timer, "setup");
           if (particles)
             particles->insert_initial_particles();
           for (auto *p : physics)
@@ -806,7 +810,7 @@ namespace vofdem
       written += ", checkpoint";
     pcout << "Finished at step " << time.step << ", t = " << time.time << " s. Results in '"
           << output.directory << "' (" << written << ")." << std::endl;
-    timer.print_wall_time_statistics(mpi_communicator);
+    timer.print_wall_time_statistics(mpi_communicator, std::cout);
   }
 
 

@@ -37,6 +37,8 @@ namespace vofdem
 
   Statistics::Statistics(const MPI_Comm comm)
       : comm(comm)
+      , root(rank_of(comm) == 0)
+      , last_flush(std::chrono::steady_clock::now())
   {}
 
 
@@ -107,31 +109,53 @@ namespace vofdem
 
 
   void
-  Statistics::add_formatted(const std::string &column, const std::string &text, const double value)
+  Statistics::add_value(const std::string_view column, const double value)
   {
-    if (std::find(row_columns.begin(), row_columns.end(), column) != row_columns.end())
-      throw RunError("statistics column '" + column + "' was added twice in one row (a bug)");
-    row_columns.push_back(column);
-    row_texts.push_back(text);
-    row_values.push_back(value);
+    if (header_fixed)
+      {
+        if (n_in_row >= columns.size() || columns[n_in_row] != column)
+          throw RunError("statistics: a row has other columns than the header (a bug): '" +
+                         std::string(column) + "' where the header has '" +
+                         (n_in_row < columns.size() ? columns[n_in_row] : "") + "'");
+        row_values[n_in_row] = value;
+      }
+    else
+      {
+        if (std::find(row_columns.begin(), row_columns.end(), column) != row_columns.end())
+          throw RunError("statistics column '" + std::string(column) +
+                         "' was added twice in one row (a bug)");
+        row_columns.emplace_back(column);
+        row_values.push_back(value);
+      }
+    ++n_in_row;
   }
 
 
 
   void
-  Statistics::add(const std::string &column, const double value)
+  Statistics::add(const std::string_view column, const double value)
   {
-    char buffer[64];
-    std::snprintf(buffer, sizeof(buffer), "%.15g", value);
-    add_formatted(column, buffer, value);
+    if (root)
+      {
+        char buffer[64];
+        std::snprintf(buffer, sizeof(buffer), n_in_row == 0 ? "%.15g" : ",%.15g", value);
+        line += buffer;
+      }
+    add_value(column, value);
   }
 
 
 
   void
-  Statistics::add_integer(const std::string &column, const long long value)
+  Statistics::add_integer(const std::string_view column, const long long value)
   {
-    add_formatted(column, std::to_string(value), static_cast<double>(value));
+    if (root)
+      {
+        char buffer[32];
+        std::snprintf(buffer, sizeof(buffer), n_in_row == 0 ? "%lld" : ",%lld", value);
+        line += buffer;
+      }
+    add_value(column, static_cast<double>(value));
   }
 
 
@@ -139,10 +163,11 @@ namespace vofdem
   double
   Statistics::current(const std::string &column) const
   {
-    const auto it = std::find(row_columns.begin(), row_columns.end(), column);
-    if (it == row_columns.end())
+    const auto &in_row = names();
+    const auto  it     = std::find(in_row.begin(), in_row.begin() + n_in_row, column);
+    if (it == in_row.begin() + n_in_row)
       throw RunError("statistics column '" + column + "' is not in this row");
-    return row_values[it - row_columns.begin()];
+    return row_values[it - in_row.begin()];
   }
 
 
@@ -150,9 +175,9 @@ namespace vofdem
   std::string
   Statistics::first_non_finite() const
   {
-    for (unsigned int i = 0; i < row_values.size(); ++i)
+    for (unsigned int i = 0; i < n_in_row; ++i)
       if (!std::isfinite(row_values[i]))
-        return row_columns[i];
+        return names()[i];
     return "";
   }
 
@@ -161,18 +186,20 @@ namespace vofdem
   void
   Statistics::end_row()
   {
-    if (columns.empty())
+    if (!header_fixed)
       {
-        columns = row_columns;
+        columns      = row_columns;
+        header_fixed = true;
+        row_columns.clear();
         if (!header_from_file.empty() && header_from_file != columns)
           throw InputError("Resume: the columns of " + filename +
                            " differ from those this scene writes; the scene file was changed "
                            "since the checkpoint. Resume with the same scene.");
       }
-    else if (row_columns != columns)
+    else if (n_in_row != columns.size())
       throw RunError("statistics: a row has other columns than the header (a bug)");
 
-    if (rank_of(comm) == 0)
+    if (root)
       {
         if (!header_written)
           {
@@ -181,13 +208,28 @@ namespace vofdem
             file << '\n';
             header_written = true;
           }
-        for (unsigned int i = 0; i < row_texts.size(); ++i)
-          file << (i == 0 ? "" : ",") << row_texts[i];
-        file << '\n';
-        file.flush();
+        line += '\n';
+        file.write(line.data(), line.size());
+        line.clear();
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_flush > std::chrono::seconds(1))
+          {
+            file.flush();
+            last_flush = now;
+          }
       }
-    row_columns.clear();
-    row_texts.clear();
-    row_values.clear();
+    n_in_row = 0;
+  }
+
+
+
+  void
+  Statistics::flush()
+  {
+    if (root && file.is_open())
+      {
+        file.flush();
+        last_flush = std::chrono::steady_clock::now();
+      }
   }
 } // namespace vofdem

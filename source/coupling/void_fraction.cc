@@ -1,7 +1,6 @@
 // The void fraction from the grains: kernel spreading, lumped-mass projection, statistics.
 #include <deal.II/base/bounding_box.h>
 #include <deal.II/base/quadrature_lib.h>
-#include <deal.II/base/timer.h>
 
 #include <deal.II/distributed/tria.h>
 
@@ -25,6 +24,7 @@
 #include <vofdem/core/exact_sum.h>
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/parameters.h>
+#include <vofdem/core/section_timer.h>
 #include <vofdem/core/statistics.h>
 #include <vofdem/coupling/drag_laws.h>
 #include <vofdem/coupling/void_fraction.h>
@@ -857,7 +857,7 @@ namespace vofdem
     auto &d = *data;
     if (d.fluid == nullptr)
       return;
-    TimerOutput::Scope               scope(context.timer, "coupling: forces");
+    SectionTimer::Scope              scope(context.timer, "coupling: forces");
     const auto                      &fluid_dofs = d.fluid->get_dof_handler();
     const auto                      &solution   = d.fluid->get_solution();
     const auto                      &fe         = fluid_dofs.get_fe();
@@ -1154,15 +1154,15 @@ namespace vofdem
   void
   VoidFraction<dim>::compute()
   {
-    TimerOutput::Scope scope(context.timer, "coupling: void fraction");
-    auto              &d        = *data;
-    const auto        &handler  = context.particles->handler();
-    const unsigned int diameter = context.particles->diameter_slot();
-    const double       L2       = d.filter_length * d.filter_length;
-    const unsigned int n_q = Data::n_q, n_dofs = d.fe.n_dofs_per_cell();
-    const unsigned int stride = (dim + 1) * n_dofs;
-    const double       L      = d.filter_length;
-    d.solid                   = 0;
+    SectionTimer::Scope scope(context.timer, "coupling: void fraction");
+    auto               &d        = *data;
+    const auto         &handler  = context.particles->handler();
+    const unsigned int  diameter = context.particles->diameter_slot();
+    const double        L2       = d.filter_length * d.filter_length;
+    const unsigned int  n_q = Data::n_q, n_dofs = d.fe.n_dofs_per_cell();
+    const unsigned int  stride = (dim + 1) * n_dofs;
+    const double        L      = d.filter_length;
+    d.solid                    = 0;
     Vector<double>                       local(n_dofs);
     std::vector<types::global_dof_index> cell_dofs(n_dofs);
     d.accumulated.resize(context.triangulation.n_active_cells() * stride, 0.);

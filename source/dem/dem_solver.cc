@@ -1,6 +1,5 @@
 // The DEM time step: velocity Verlet, Verlet half-lists from bins, contacts and planar walls.
 #include <deal.II/base/mpi.h>
-#include <deal.II/base/timer.h>
 
 #include <deal.II/distributed/tria.h>
 
@@ -10,6 +9,7 @@
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/mesh.h>
 #include <vofdem/core/parameters.h>
+#include <vofdem/core/section_timer.h>
 #include <vofdem/core/statistics.h>
 #include <vofdem/dem/dem_solver.h>
 #include <vofdem/particles/particle_system.h>
@@ -647,8 +647,8 @@ namespace vofdem
   void
   DEMSolver<dim>::rebuild()
   {
-    TimerOutput::Scope scope(context.timer, "dem: neighbour lists");
-    auto              &handler = particles.handler();
+    SectionTimer::Scope scope(context.timer, "dem: neighbour lists");
+    auto               &handler = particles.handler();
 
     // Keep the tangential histories by grain ids across the rebuild.
     // (The ids were stored at the last rebuild: after a mesh change the old
@@ -869,7 +869,7 @@ namespace vofdem
   void
   DEMSolver<dim>::compute_forces()
   {
-    TimerOutput::Scope scope(context.timer, "dem: forces");
+    SectionTimer::Scope scope(context.timer, "dem: forces");
     if (law == "hertz")
       compute_forces_with<DEM::HertzMindlin>();
     else
@@ -957,7 +957,7 @@ namespace vofdem
       {
         if (phase == 1)
           {
-            TimerOutput::Scope scope(context.timer, "dem: ghost update");
+            SectionTimer::Scope scope(context.timer, "dem: ghost update");
             end_ghost_exchange();
             gather_ghosts();
           }
@@ -1277,7 +1277,7 @@ namespace vofdem
 
     double max_move = 0;
     {
-      TimerOutput::Scope scope(context.timer, "dem: integration");
+      SectionTimer::Scope scope(context.timer, "dem: integration");
       for (unsigned int k = 0; k < n_local; ++k)
         {
           double *props = properties_of[k];
@@ -1305,13 +1305,13 @@ namespace vofdem
       rebuild();
     else
       {
-        TimerOutput::Scope scope(context.timer, "dem: ghost update");
+        SectionTimer::Scope scope(context.timer, "dem: ghost update");
         begin_ghost_exchange();
       }
 
     compute_forces();
 
-    TimerOutput::Scope scope(context.timer, "dem: integration");
+    SectionTimer::Scope scope(context.timer, "dem: integration");
     if (!sleeping)
       for (unsigned int k = 0; k < n_local; ++k)
         kick(k, properties_of[k]);

@@ -10,7 +10,6 @@
 // steady. Nonlinearity: Newton (or Picard). doc/models.md argues each choice.
 #include <deal.II/base/function.h>
 #include <deal.II/base/quadrature_lib.h>
-#include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
 
 #include <deal.II/distributed/solution_transfer.h>
@@ -46,6 +45,7 @@
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/mesh.h>
 #include <vofdem/core/parameters.h>
+#include <vofdem/core/section_timer.h>
 #include <vofdem/core/statistics.h>
 #include <vofdem/fluid/fluid_solver.h>
 
@@ -1756,7 +1756,7 @@ namespace vofdem
   double
   NavierStokes<dim>::assemble(const bool matrix)
   {
-    TimerOutput::Scope scope(context.timer, matrix ? "fluid assembly" : "fluid residual");
+    SectionTimer::Scope scope(context.timer, matrix ? "fluid assembly" : "fluid residual");
     assemble_into(matrix, zero_constraints, system_rhs);
     return system_rhs.l2_norm();
   }
@@ -1814,7 +1814,7 @@ namespace vofdem
   unsigned int
   NavierStokes<dim>::solve_linear(VectorType &update, const double residual)
   {
-    TimerOutput::Scope scope(context.timer, "fluid linear solve");
+    SectionTimer::Scope scope(context.timer, "fluid linear solve");
     update = 0;
     if (linear_method == "direct")
       {
@@ -1824,7 +1824,7 @@ namespace vofdem
 
     if (!preconditioner_object)
       {
-        TimerOutput::Scope inner(context.timer, "fluid preconditioner");
+        SectionTimer::Scope inner(context.timer, "fluid preconditioner");
         if (preconditioner == "ilu")
           {
             auto ilu = std::make_unique<TrilinosWrappers::PreconditionILU>();
@@ -1948,7 +1948,7 @@ namespace vofdem
       ++last_jacobian_updates;
       if (linear_method == "direct")
         {
-          TimerOutput::Scope scope(context.timer, "fluid factorization");
+          SectionTimer::Scope scope(context.timer, "fluid factorization");
           // The same pattern as the last factorization's (`direct` is reset with the
           // mesh): its analysis is kept, only the numeric phase is repeated.
           if (!direct)
@@ -2085,7 +2085,7 @@ namespace vofdem
   void
   NavierStokes<dim>::advance()
   {
-    TimerOutput::Scope scope(context.timer, "fluid");
+    SectionTimer::Scope scope(context.timer, "fluid");
     if (!context.time.steady)
       {
         older_solution = old_solution;
@@ -2226,7 +2226,7 @@ namespace vofdem
     last_force = 0;
     if (force_boundary == numbers::invalid_boundary_id)
       return;
-    TimerOutput::Scope scope(context.timer, "fluid postprocessing");
+    SectionTimer::Scope scope(context.timer, "fluid postprocessing");
     // The residual condensed with the hanging-node constraints only: the sum over the
     // boundary's unconstrained dofs is then the residual of a conforming v_Gamma (whose
     // value at a hanging node next to the boundary interpolates its masters).
@@ -2247,8 +2247,8 @@ namespace vofdem
   void
   NavierStokes<dim>::add_statistics(Statistics &statistics)
   {
-    TimerOutput::Scope scope(context.timer, "fluid postprocessing");
-    const TimeState   &t = context.time;
+    SectionTimer::Scope scope(context.timer, "fluid postprocessing");
+    const TimeState    &t = context.time;
     statistics.add_integer("newton_iterations", last_newton_iterations);
     statistics.add_integer("linear_iterations", last_linear_iterations);
     statistics.add_integer("jacobian_updates", last_jacobian_updates);

@@ -1,6 +1,5 @@
 // The particle skeleton: insertion, prescribed motion, transfer, loss accounting, output.
 #include <deal.II/base/mpi.h>
-#include <deal.II/base/timer.h>
 
 #include <deal.II/distributed/tria.h>
 
@@ -16,6 +15,7 @@
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/mesh.h>
 #include <vofdem/core/parameters.h>
+#include <vofdem/core/section_timer.h>
 #include <vofdem/core/statistics.h>
 #include <vofdem/particles/particle_system.h>
 
@@ -758,7 +758,7 @@ namespace vofdem
   {
     if (!pouring() || context.time.time < next_pour * (1 - 1e-12))
       return 0;
-    TimerOutput::Scope scope(context.timer, "particles: pouring");
+    SectionTimer::Scope scope(context.timer, "particles: pouring");
     next_pour += pour_interval;
     // Grains poured by the next batch: those due by now, at the rate.
     const auto due = std::min<unsigned long long>(region_count,
@@ -862,10 +862,10 @@ namespace vofdem
   {
     if (motion != "prescribed velocity")
       return;
-    TimerOutput::Scope scope(context.timer, "particles: motion");
-    const double       dt    = context.time.dt;
-    const double       t_old = context.time.time - dt;
-    Vector<double>     v(dim);
+    SectionTimer::Scope scope(context.timer, "particles: motion");
+    const double        dt    = context.time.dt;
+    const double        t_old = context.time.time - dt;
+    Vector<double>      v(dim);
     for (auto &particle : particle_handler)
       {
         const Point<dim> x = particle.get_location();
@@ -950,7 +950,7 @@ namespace vofdem
   void
   ParticleSystem<dim>::sort_and_account(const std::string &what)
   {
-    TimerOutput::Scope       scope(context.timer, "particles: sort and account");
+    SectionTimer::Scope      scope(context.timer, "particles: sort and account");
     const unsigned long long n_before = expected_count;
 
     // A non-finite position means the motion diverged; say so before deal.II

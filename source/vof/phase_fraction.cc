@@ -3,7 +3,6 @@
 #include <deal.II/base/bounding_box.h>
 #include <deal.II/base/function_parser.h>
 #include <deal.II/base/quadrature_lib.h>
-#include <deal.II/base/timer.h>
 
 #include <deal.II/distributed/solution_transfer.h>
 #include <deal.II/distributed/tria.h>
@@ -37,6 +36,7 @@
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/mesh.h>
 #include <vofdem/core/parameters.h>
+#include <vofdem/core/section_timer.h>
 #include <vofdem/core/statistics.h>
 #include <vofdem/fluid/fluid_solver.h>
 #include <vofdem/vof/phase_fraction.h>
@@ -1329,11 +1329,11 @@ namespace vofdem
   void
   PhaseFraction<dim>::advance()
   {
-    auto              &d = *data;
-    TimerOutput::Scope scope(context.timer, "vof");
-    const MPI_Comm     comm  = context.mpi_communicator;
-    const double       dt    = context.time.dt;
-    const double       t_new = context.time.time;
+    auto               &d = *data;
+    SectionTimer::Scope scope(context.timer, "vof");
+    const MPI_Comm      comm  = context.mpi_communicator;
+    const double        dt    = context.time.dt;
+    const double        t_new = context.time.time;
     if (!d.matrix_ready)
       build_correction(d, comm);
 
@@ -1353,7 +1353,7 @@ namespace vofdem
 
     // Continuity correction: F~ = F + c (phi_K - phi_L) with sum_faces F~ = -(target - W)/dt.
     {
-      TimerOutput::Scope  inner(context.timer, "vof: continuity correction");
+      SectionTimer::Scope inner(context.timer, "vof: continuity correction");
       std::vector<double> residual(d.cell_volume.size(), 0.);
       for (const unsigned int k : d.owned_cells)
         residual[k] = (target[k] - d.fluid_volume[k]) / dt;

@@ -1,5 +1,5 @@
 // GridSums: the same bits in any order and on any number of ranks, within N h of the
-// exact sum (h = 2^-79 of the largest term).
+// exact sum (h at most 2^-76 of the largest term).
 #include <deal.II/base/mpi.h>
 
 #include <vofdem/core/exact_sum.h>
@@ -76,7 +76,7 @@ main(int argc, char **argv)
   for (const double x : terms)
     largest = std::max(largest, std::abs(x));
   const double exact = exact_sum_of(terms);
-  const double bound = terms.size() * std::ldexp(largest, -79);
+  const double bound = terms.size() * std::ldexp(largest, -76);
   std::printf("within N h of the exact sum: %s (difference %.1e of the bound)\n",
               std::abs(forward - exact) <= bound + std::abs(exact) * 0x1p-52 ? "yes" : "no",
               std::abs(forward - exact) / bound);
@@ -103,5 +103,24 @@ main(int argc, char **argv)
   const double again = split.value(1);
   split.reduce(comm);
   std::printf("terms kept by reduce: %s\n", split.value(1) == again ? "yes" : "no");
+
+  // The grid of the last reduce is a guess for the next: a largest term that moved to
+  // another grid (1e6 times larger, then 1e12 times smaller, then back) gives the
+  // same bits as a fresh reduce of the same terms.
+  bool same = true;
+  for (const double factor : {1e6, 1e-12, 1e6, 1., 3.})
+    {
+      for (auto *set : {&split.terms(0), &split.terms(1)})
+        for (double &x : *set)
+          x *= factor;
+      split.reduce(comm);
+      GridSums fresh(2);
+      fresh.terms(0) = split.terms(0);
+      fresh.terms(1) = split.terms(1);
+      fresh.reduce(comm);
+      same = same && split.value(0) == fresh.value(0) && split.value(1) == fresh.value(1) &&
+             split.largest(0) == fresh.largest(0);
+    }
+  std::printf("a changed grid gives the bits of a fresh reduce: %s\n", same ? "yes" : "no");
   return 0;
 }

@@ -11,17 +11,23 @@ namespace vofdem
   /**
    * Sums over particles for the statistics, S_k = sum_i x_ki for several sets of
    * terms at once: every term is truncated (towards zero) to the grid of
-   * h_k = 2^-79 max_i |x_ki| (with the exponent of the largest term over all ranks),
-   * and the grid values are added as integers, which is exact. The result is the
-   * same bit for bit in any order of the terms, on any number of ranks and after a
-   * restart, like `ExactSum`, and differs from the exact sum by less than N h_k
-   * (N the number of terms: below 1e-16 of the largest term for N < 6e7). An
-   * `ExactSum` costs 5 to 9 ns per term, this 1.5 to 2.
+   * h_k = 2^(E_k - 80), E_k the exponent of the largest |term| over all ranks rounded
+   * up to a multiple of 4 (so h_k is 2^-80 to 2^-76 of the largest term), and the
+   * grid values are added as integers, which is exact. The result is the same bit
+   * for bit in any order of the terms, on any number of ranks and after a restart,
+   * like `ExactSum`, and differs from the exact sum by less than N h_k (N the number
+   * of terms: below 1e-16 of the largest term for N < 7e6). An `ExactSum` costs 5 to
+   * 9 ns per term, this about 1.5.
+   *
+   * One pass over the terms gives their largest and their sum on the grid of the
+   * last reduce's E_k, a guess that the reduction then checks: a set whose largest
+   * term changed its E_k is summed again on the right grid (the result depends on
+   * E_k only, never on the guess).
    *
    * Usage: fill `terms(k)` for each set (kept between calls, so that resizing it
-   * to the same size costs nothing), then `reduce()`
-   * (collective: two MPI_Allreduce on more than one rank, none on one), then
-   * `value(k)`. A NaN or infinite term makes its sum NaN.
+   * to the same size costs nothing), then `reduce()` (collective: one MPI_Allreduce
+   * on more than one rank, a second one in a step where a guess was wrong; none on
+   * one rank), then `value(k)`. A NaN or infinite term makes its sum NaN.
    */
   class GridSums
   {
@@ -80,5 +86,7 @@ namespace vofdem
     std::vector<std::vector<double>> sets;
     std::vector<double>              values;
     std::vector<double>              largest_terms;
+    /** Each set's grid class of the last reduce (the guess for the next). */
+    std::vector<int> grid_classes;
   };
 } // namespace vofdem

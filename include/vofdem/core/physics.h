@@ -15,7 +15,6 @@ namespace dealii
   class DataOut;
   template <int dim, int spacedim>
   class Mapping;
-  class TimerOutput;
   namespace parallel
   {
     namespace distributed
@@ -29,6 +28,7 @@ namespace dealii
 namespace vofdem
 {
   class Statistics;
+  class SectionTimer;
   struct BoundaryInfo;
   template <int dim>
   class ParticleSystem;
@@ -48,7 +48,7 @@ namespace vofdem
     const dealii::Mapping<dim, dim>                        &mapping;
     const TimeState                                        &time;
     const BoundaryInfo                                     &boundaries;
-    dealii::TimerOutput                                    &timer;
+    SectionTimer                                           &timer;
     unsigned int                                            random_seed;
     std::string                                             output_directory;
     /** The grains, or nullptr if the scene has none. */

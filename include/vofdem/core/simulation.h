@@ -4,7 +4,6 @@
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/parameter_handler.h>
-#include <deal.II/base/timer.h>
 
 #include <deal.II/distributed/tria.h>
 
@@ -15,6 +14,7 @@
 #include <vofdem/core/parameters.h>
 #include <vofdem/core/physics.h>
 #include <vofdem/core/pvd_record.h>
+#include <vofdem/core/section_timer.h>
 #include <vofdem/core/statistics.h>
 #include <vofdem/core/time_state.h>
 
@@ -88,7 +88,7 @@ namespace vofdem
 
     MPI_Comm                   mpi_communicator;
     dealii::ConditionalOStream pcout;
-    dealii::TimerOutput        timer;
+    SectionTimer               timer;
 
     SimulationControlParameters control;
     OutputParameters            output;

@@ -3,9 +3,11 @@
 
 #include <mpi.h>
 
+#include <chrono>
 #include <cstdint>
 #include <fstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace vofdem
@@ -17,6 +19,12 @@ namespace vofdem
    * forgets one is a bug, caught here). Doubles are written with 15
    * significant digits, integers exactly. Every value added must be the same
    * on all ranks (reduce before adding).
+   *
+   * A row costs little (it is written every step): after the first row a
+   * column is checked against the header by its position, only rank 0 formats
+   * the values, and the file is flushed at most once a second and on `flush()`
+   * (before a checkpoint, so that a resume finds every row up to it) and when
+   * the object is destroyed.
    */
   class Statistics
   {
@@ -32,14 +40,18 @@ namespace vofdem
     open(const std::string &filename, const long long keep_until_step = -1);
 
     void
-    add(const std::string &column, const double value);
+    add(const std::string_view column, const double value);
 
     void
-    add_integer(const std::string &column, const long long value);
+    add_integer(const std::string_view column, const long long value);
 
     /** Write the row collected since the last call and start a new one. */
     void
     end_row();
+
+    /** Write what rank 0 holds back to the file. */
+    void
+    flush();
 
     /** The name of the first column of the current row that is NaN or infinite, or "". */
     std::string
@@ -50,17 +62,32 @@ namespace vofdem
     current(const std::string &column) const;
 
   private:
+    /** Check the column, keep the value; the text (rank 0) is already in `line`. */
     void
-    add_formatted(const std::string &column, const std::string &text, double value);
+    add_value(const std::string_view column, const double value);
 
-    MPI_Comm                 comm;
-    std::string              filename;
+    /** The column names of the current row. */
+    const std::vector<std::string> &
+    names() const
+    {
+      return header_fixed ? columns : row_columns;
+    }
+
+    MPI_Comm    comm;
+    bool        root;
+    std::string filename;
+    /** The header, fixed by the first row. */
     std::vector<std::string> columns;
+    bool                     header_fixed = false;
+    /** The first row's names as they come. */
     std::vector<std::string> row_columns;
-    std::vector<std::string> row_texts;
     std::vector<double>      row_values;
-    std::vector<std::string> header_from_file;
-    bool                     header_written = false;
-    std::ofstream            file;
+    unsigned int             n_in_row = 0;
+    /** The current row's text (rank 0). */
+    std::string                           line;
+    std::vector<std::string>              header_from_file;
+    bool                                  header_written = false;
+    std::ofstream                         file;
+    std::chrono::steady_clock::time_point last_flush;
   };
 } // namespace vofdem
