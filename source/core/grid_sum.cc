@@ -13,9 +13,9 @@ namespace vofdem
   namespace
   {
     // Terms are scaled by 2^(top_bit - E) (E the set's grid class, below) so that
-    // |a| < 2^80, then split exactly into a = high 2^50 + remainder with |high| < 2^30
-    // and |remainder| < 2^50; the remainder is truncated to an integer. Remainders are
-    // carried into `high` every 2^12 terms, so that their sum stays below 2^62.
+    // |a| < 2^80, then rounded to integers in two pieces, high 2^50 + remainder with
+    // |high| < 2^30 and |remainder| <= 2^49. Remainders are carried into `high`
+    // every 2^12 terms, so that their sum stays below 2^62.
     constexpr int         top_bit = 80;
     constexpr std::size_t block   = 4096;
     // The grid class of a largest term f 2^e (f in [0.5, 1)): e rounded up to a
@@ -50,43 +50,97 @@ namespace vofdem
       std::int64_t high = 0, low = 0;
     };
 
+    // Four doubles and four int64 as GCC vectors (a C cast between them keeps the
+    // bits): one kernel, compiled for AVX2
+    // and for plain x86-64 (SSE2, as two halves) by target_clones, chosen at load.
+    using Doubles = double __attribute__((vector_size(32)));
+    using Ints    = std::int64_t __attribute__((vector_size(32)));
+
     // The sum of the terms on the grid of `grid_class`, and their largest |term|
     // (infinite if one is not finite). A term beyond the grid's range (the class
     // was a guess, and wrong) is clamped: its sum is then discarded, but no
     // conversion or sum overflows.
-    Partial
-    grid_sum(const std::vector<double> &x, const int grid_class, double &largest)
+    //
+    // Each term a (scaled, |a| < 2^90) is rounded to the nearest integer in two
+    // exact pieces, a = high 2^50 + r with high = round(a 2^-50) and |r| <= 2^49,
+    // then round(r): both roundings add 1.5 2^52, whose last place is 1, and the
+    // integer is the difference of the bits (x86-64 before AVX-512 has no vector
+    // conversion to int64). Every operation is exact or one correctly rounded
+    // IEEE operation, so both clones give the same bits.
+    __attribute__((target_clones("avx2", "default"))) void
+    grid_sum_kernel(const double     *data,
+                    const std::size_t n,
+                    const double      scale_0,
+                    const double      scale_1,
+                    std::int64_t     &high_sum,
+                    std::int64_t     &low_sum,
+                    double           &largest,
+                    bool             &finite)
     {
-      const auto        scale = scale_of(grid_class);
-      Partial           p;
-      double            m      = 0;
-      bool              finite = true;
-      const std::size_t n      = x.size();
+      const Doubles s0         = {scale_0, scale_0, scale_0, scale_0};
+      const Doubles s1         = {scale_1, scale_1, scale_1, scale_1};
+      const Doubles limit      = {0x1p90, 0x1p90, 0x1p90, 0x1p90};
+      const Doubles magic      = {0x1.8p52, 0x1.8p52, 0x1.8p52, 0x1.8p52};
+      const Ints    magic_bits = (Ints)(magic);
+      const Doubles down       = {0x1p-50, 0x1p-50, 0x1p-50, 0x1p-50};
+      const Doubles up         = {0x1p50, 0x1p50, 0x1p50, 0x1p50};
+      const Ints    no_sign    = {0x7fffffffffffffffLL,
+                                  0x7fffffffffffffffLL,
+                                  0x7fffffffffffffffLL,
+                                  0x7fffffffffffffffLL};
+      Doubles       m          = {0, 0, 0, 0};
+      Ints          nan        = {0, 0, 0, 0};
+      Ints          high_total = {0, 0, 0, 0}, low_total = {0, 0, 0, 0};
       for (std::size_t begin = 0; begin < n; begin += block)
         {
           const std::size_t end  = std::min(n, begin + block);
-          std::int64_t      high = 0, low = 0;
-          for (std::size_t i = begin; i < end; ++i)
+          Ints              high = {0, 0, 0, 0}, low = {0, 0, 0, 0};
+          for (std::size_t i = begin; i < end; i += 4)
             {
-              const double b = std::abs(x[i]);
-              m              = b > m ? b : m;
-              finite &= b <= std::numeric_limits<double>::max(); // false for NaN
-              // Multiplying by powers of two is exact here (|a| < 2^80; a term
-              // that would underflow is far below the grid and truncates to 0).
-              // (max(-c, a) is -c for a NaN)
-              const double a = std::min(0x1p90, std::max(-0x1p90, (x[i] * scale[0]) * scale[1]));
-              const std::int64_t h = static_cast<std::int64_t>(a * 0x1p-50);
-              // exact: a multiple of a's last bit, below 2^50 in magnitude
-              low += static_cast<std::int64_t>(a - static_cast<double>(h) * 0x1p50);
-              high += h;
+              Doubles t = {0, 0, 0, 0};
+              if (i + 4 <= end)
+                std::memcpy(&t, data + i, sizeof(t));
+              else
+                for (unsigned int j = 0; j < 4; ++j)
+                  t[j] = i + j < end ? data[i + j] : 0.; // (a 0 adds 0)
+              const Doubles b  = (Doubles)((Ints)(t)&no_sign);
+              m                = b > m ? b : m;
+              nan              = nan | (b != b);
+              Doubles a        = (t * s0) * s1;
+              a                = a > -limit ? a : -limit; // (-limit for a NaN)
+              a                = a < limit ? a : limit;
+              const Doubles hm = a * down + magic;
+              const Doubles r  = a - (hm - magic) * up;
+              const Doubles rm = r + magic;
+              high += (Ints)(hm)-magic_bits;
+              low += (Ints)(rm)-magic_bits;
             }
-          // carry the remainders: low = carry 2^50 + rest with 0 <= rest < 2^50
-          p.low += low;
-          const std::int64_t carry = p.low >> 50;
-          p.high += high + carry;
-          p.low -= carry * (std::int64_t(1) << 50);
+          // carry the remainders of the block: low = carry 2^50 + rest, 0 <= rest < 2^50
+          high_total += high;
+          low_total += low;
+          for (unsigned int j = 0; j < 4; ++j)
+            {
+              const std::int64_t carry = low_total[j] >> 50;
+              high_total[j] += carry;
+              low_total[j] -= carry * (std::int64_t(1) << 50);
+            }
         }
-      largest = finite ? m : std::numeric_limits<double>::infinity();
+      high_sum = high_total[0] + high_total[1] + high_total[2] + high_total[3];
+      low_sum  = low_total[0] + low_total[1] + low_total[2] + low_total[3];
+      largest  = std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
+      finite =
+        (nan[0] | nan[1] | nan[2] | nan[3]) == 0 && largest <= std::numeric_limits<double>::max();
+    }
+
+    Partial
+    grid_sum(const std::vector<double> &x, const int grid_class, double &largest)
+    {
+      const auto scale = scale_of(grid_class);
+      Partial    p;
+      bool       finite;
+      grid_sum_kernel(x.data(), x.size(), scale[0], scale[1], p.high, p.low, largest, finite);
+      if (!finite)
+        largest = std::numeric_limits<double>::infinity();
       return p;
     }
 

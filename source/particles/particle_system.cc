@@ -1134,15 +1134,17 @@ namespace vofdem
     const MPI_Comm       comm   = context.mpi_communicator;
     std::vector<double> &energy = statistic_sums.terms(0);
     std::vector<double> *centre[3];
-    energy.clear(); // (keeps the memory: no allocation from step to step)
     for (unsigned int c = 0; c < dim; ++c)
-      {
-        centre[c] = &statistic_sums.terms(1 + c);
-        centre[c]->clear();
-      }
+      centre[c] = &statistic_sums.terms(1 + c);
     if (statistics_fill)
-      statistics_fill(statistic_sums);
+      statistics_fill(statistic_sums); // (it sizes the sets: no zeros written first)
     else
+      {
+        energy.clear(); // (keeps the memory: no allocation from step to step)
+        for (unsigned int c = 0; c < dim; ++c)
+          centre[c]->clear();
+      }
+    if (!statistics_fill)
       for (const auto &particle : particle_handler)
         {
           const auto   props = particle.get_properties();
