@@ -289,6 +289,7 @@ namespace vofdem
   template <int dim>
   DEMSolver<dim>::~DEMSolver()
   {
+    cancel_ghost_exchange();
     if (ghost_communicator != MPI_COMM_NULL)
       Utilities::MPI::free_communicator(ghost_communicator);
   }
@@ -649,6 +650,7 @@ namespace vofdem
   {
     SectionTimer::Scope scope(context.timer, "dem: neighbour lists");
     auto               &handler = particles.handler();
+    cancel_ghost_exchange(); // (the ghosts come from the ParticleHandler now)
 
     // Keep the tangential histories by grain ids across the rebuild.
     // (The ids were stored at the last rebuild: after a mesh change the old
@@ -661,10 +663,16 @@ namespace vofdem
         archive >> old;
         restored_state.clear();
       }
-    collect_histories(pairs, wall_contacts, old);
+    {
+      SectionTimer::Scope scope(context.timer, "dem: lists: histories");
+      collect_histories(pairs, wall_contacts, old);
+    }
 
     particles.sort_and_account("DEM motion");
-    handler.exchange_ghost_particles(true);
+    {
+      SectionTimer::Scope scope(context.timer, "dem: lists: ghost grains");
+      handler.exchange_ghost_particles(true);
+    }
 
     grains.clear();
     for (auto it = handler.begin(); it != handler.end(); ++it)
@@ -675,6 +683,7 @@ namespace vofdem
     // send the histories of every grain that left to the neighbouring ranks.
     if (Utilities::MPI::n_mpi_processes(context.mpi_communicator) > 1)
       {
+        SectionTimer::Scope                scope(context.timer, "dem: lists: hand-over");
         std::vector<types::particle_index> now(n_local);
         for (unsigned int k = 0; k < n_local; ++k)
           now[k] = grains[k]->get_id();
@@ -806,6 +815,7 @@ namespace vofdem
         members[fill[bin_index[k]]++] = k;
     }
 
+    SectionTimer::Scope search_scope(context.timer, "dem: lists: pair search");
     pairs.clear();
     for (unsigned int i = 0; i < n_local; ++i)
       {
@@ -858,6 +868,7 @@ namespace vofdem
                                           }) -
                     pairs.begin();
     // (after the pair list: only the ghosts in a pair need their state each step)
+    SectionTimer::Scope ghost_scope(context.timer, "dem: lists: ghost setup");
     setup_ghost_exchange();
     needs_rebuild = false;
     ++n_rebuilds;
@@ -1182,7 +1193,52 @@ namespace vofdem
 
   template <int dim>
   void
-  DEMSolver<dim>::begin_ghost_exchange()
+  DEMSolver<dim>::pack_next_ghost_values(const unsigned int k, double *out) const
+  {
+    // The state step() will give grain k at the start of the next step of length
+    // dt_step: the same operations, so the same bits.
+    const double *props = properties_of[k];
+    if (sleeping && props[quiet] >= sleep_time)
+      {
+        pack_ghost_values(k, out);
+        return;
+      }
+    const double m = m_[k];
+    const double d = 2 * r_[k];
+    const double I = 0.1 * m * d * d;
+    const double h = half_kick(k, props, dt_step);
+    Vector3      x = to3<dim>(*location_of[k]);
+    for (unsigned int c = 0; c < 3; ++c)
+      {
+        const double v = props[velocity + c] + h * props[force + c];
+        x[c] += dt_step * v;
+        out[3 + c] = v;
+        out[6 + c] = props[omega + c] + 0.5 * dt_step / I * props[torque + c];
+      }
+    x = to3<dim>(from3<dim>(x));
+    for (unsigned int c = 0; c < 3; ++c)
+      out[c] = x[c];
+    out[9] = props[quiet];
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::cancel_ghost_exchange()
+  {
+    if (!ghost_exchange_pending)
+      return;
+    const int ierr = MPI_Waitall(ghost_requests.size(), ghost_requests.data(), MPI_STATUSES_IGNORE);
+    AssertThrowMPI(ierr);
+    ghost_exchange_pending = false;
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::begin_ghost_exchange(const bool next_step)
   {
     if (ghost_communicator == MPI_COMM_NULL)
       return; // one rank: no ghosts
@@ -1204,7 +1260,10 @@ namespace vofdem
         double *b = send_buffers[p].data();
         for (const unsigned int k : send_grains[p])
           {
-            pack_ghost_values(k, b);
+            if (next_step)
+              pack_next_ghost_values(k, b);
+            else
+              pack_ghost_values(k, b);
             b += ghost_values;
           }
         const int ierr = MPI_Isend(send_buffers[p].data(),
@@ -1217,6 +1276,7 @@ namespace vofdem
         AssertThrowMPI(ierr);
       }
     ghost_exchange_pending = true;
+    early_ghost_dt         = next_step ? dt_step : -1;
   }
 
 
@@ -1306,7 +1366,11 @@ namespace vofdem
     else
       {
         SectionTimer::Scope scope(context.timer, "dem: ghost update");
-        begin_ghost_exchange();
+        // Sent at the end of the last step for a step of another length: not this state.
+        if (ghost_exchange_pending && early_ghost_dt != dt)
+          cancel_ghost_exchange();
+        if (!ghost_exchange_pending)
+          begin_ghost_exchange();
       }
 
     compute_forces();
@@ -1642,6 +1706,12 @@ namespace vofdem
           move = std::max(move, (x - position_at_rebuild[k]).norm_square());
         }
     set[1 + dim + 7][0] = move;
+
+    // The ghosts' state of the next step, sent now: it travels while the statistics
+    // are reduced, and the step then has one point where the ranks wait for each
+    // other (this reduction) instead of two (it and the ghost exchange).
+    if (can_predict_move() && !ghost_exchange_pending)
+      begin_ghost_exchange(true);
   }
 
 

@@ -265,7 +265,19 @@ namespace vofdem
      * meanwhile); end_ghost_exchange() waits for them and fills ghost_state.
      */
     void
-    begin_ghost_exchange();
+    begin_ghost_exchange(const bool next_step = false);
+    /**
+     * With `next_step`, begin_ghost_exchange() sends the state the grains will have at
+     * the start of the next step (at the end of a step, with the statistics, when the
+     * move is predictable): this step length, or -1.
+     */
+    double early_ghost_dt = -1;
+    /** The ghost_values doubles of grain k at the start of the next step of length dt_step. */
+    void
+    pack_next_ghost_values(const unsigned int k, double *out) const;
+    /** Complete an exchange in flight and drop what it brought. */
+    void
+    cancel_ghost_exchange();
     void
                              end_ghost_exchange();
     std::vector<MPI_Request> ghost_requests;
