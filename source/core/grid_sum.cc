@@ -158,30 +158,41 @@ namespace vofdem
       return finite ? m : std::numeric_limits<double>::infinity();
     }
 
-    // The reduction of [largest terms (as the bits of non-negative doubles, which
-    // order like the doubles), partial sums (high, low)] in one MPI_Allreduce:
-    // maxima of the first third, sums of the rest.
+    // The reduction of each set's (largest term as the bits of a non-negative double,
+    // which order like the doubles; partial sum high; low) in one MPI_Allreduce: the
+    // maximum of the first, the sums of the others. One element of the datatype per
+    // set, so that however MPI splits the buffer an element stays whole.
     void
     combine(void *in, void *inout, int *length, MPI_Datatype *)
     {
       const auto *a = static_cast<const std::int64_t *>(in);
       auto       *b = static_cast<std::int64_t *>(inout);
-      const int   n = *length / 3;
-      for (int i = 0; i < n; ++i)
-        b[i] = std::max(a[i], b[i]);
-      for (int i = n; i < 3 * n; ++i)
-        b[i] += a[i];
+      for (int i = 0; i < *length; ++i, a += 3, b += 3)
+        {
+          b[0] = std::max(a[0], b[0]);
+          b[1] += a[1];
+          b[2] += a[2];
+        }
     }
 
-    MPI_Op
-    combine_op()
+    struct Reduction
     {
-      static MPI_Op op = [] {
-        MPI_Op o;
-        MPI_Op_create(&combine, 1, &o);
-        return o;
+      MPI_Datatype type;
+      MPI_Op       op;
+    };
+
+    // (created at the first reduce and never freed: they live until MPI_Finalize)
+    const Reduction &
+    reduction()
+    {
+      static const Reduction r = [] {
+        Reduction x;
+        MPI_Type_contiguous(3, MPI_INT64_T, &x.type);
+        MPI_Type_commit(&x.type);
+        MPI_Op_create(&combine, 1, &x.op);
+        return x;
       }();
-      return op;
+      return r;
     }
   } // namespace
 
@@ -199,29 +210,30 @@ namespace vofdem
     // the last reduce's class (a guess, right unless the largest term over all
     // ranks changed its class). The grid depends only on the largest term over
     // all ranks, so that the sums do not depend on the guess, nor on the ranks.
+    // per set: the largest term's bits, high, low
     std::vector<std::int64_t> buffer(3 * n_sets, 0);
     for (unsigned int k = 0; k < n_sets; ++k)
       {
         double largest;
         if (grid_classes[k] != no_class)
           {
-            const Partial p            = grid_sum(sets[k], grid_classes[k], largest);
-            buffer[n_sets + 2 * k]     = p.high;
-            buffer[n_sets + 2 * k + 1] = p.low;
+            const Partial p   = grid_sum(sets[k], grid_classes[k], largest);
+            buffer[3 * k + 1] = p.high;
+            buffer[3 * k + 2] = p.low;
           }
         else
           largest = largest_of(sets[k]);
-        std::memcpy(&buffer[k], &largest, sizeof(double));
+        std::memcpy(&buffer[3 * k], &largest, sizeof(double));
       }
     if (n_ranks > 1)
-      MPI_Allreduce(MPI_IN_PLACE, buffer.data(), buffer.size(), MPI_INT64_T, combine_op(), comm);
+      MPI_Allreduce(MPI_IN_PLACE, buffer.data(), n_sets, reduction().type, reduction().op, comm);
 
     // The sets whose guess was wrong: their sums on the right grid, in one more reduction.
     largest_terms.resize(n_sets);
     std::vector<unsigned int> again;
     for (unsigned int k = 0; k < n_sets; ++k)
       {
-        std::memcpy(&largest_terms[k], &buffer[k], sizeof(double));
+        std::memcpy(&largest_terms[k], &buffer[3 * k], sizeof(double));
         const int right = class_of(largest_terms[k]);
         if (right != grid_classes[k] && right != no_class)
           again.push_back(k);
@@ -241,8 +253,8 @@ namespace vofdem
           MPI_Allreduce(MPI_IN_PLACE, partial.data(), partial.size(), MPI_INT64_T, MPI_SUM, comm);
         for (unsigned int i = 0; i < again.size(); ++i)
           {
-            buffer[n_sets + 2 * again[i]]     = partial[2 * i];
-            buffer[n_sets + 2 * again[i] + 1] = partial[2 * i + 1];
+            buffer[3 * again[i] + 1] = partial[2 * i];
+            buffer[3 * again[i] + 2] = partial[2 * i + 1];
           }
       }
 
@@ -256,8 +268,8 @@ namespace vofdem
           {
             // high 2^50 + low (each exact in a double for fewer than 2^23 terms:
             // then one rounding), then powers of two
-            const double scaled = static_cast<double>(buffer[n_sets + 2 * k]) * 0x1p50 +
-                                  static_cast<double>(buffer[n_sets + 2 * k + 1]);
+            const double scaled = static_cast<double>(buffer[3 * k + 1]) * 0x1p50 +
+                                  static_cast<double>(buffer[3 * k + 2]);
             const auto scale = scale_of(grid_classes[k]);
             values[k]        = (scaled / scale[0]) / scale[1];
           }

@@ -122,5 +122,27 @@ main(int argc, char **argv)
              split.largest(0) == fresh.largest(0);
     }
   std::printf("a changed grid gives the bits of a fresh reduce: %s\n", same ? "yes" : "no");
+
+  // Many sets in one reduction (MPI may cut a long buffer into pieces; a set's
+  // maximum and sums stay together): each equals its serial sum over all ranks' terms.
+  const unsigned int n_many = 3000;
+  GridSums           many(n_many);
+  for (unsigned int k = 0; k < n_many; ++k)
+    many.terms(k) = {0.1 * (k + rank), -1. * k};
+  many.reduce(comm);
+  bool all_equal = true;
+  for (unsigned int k = 0; k < n_many; ++k)
+    {
+      std::vector<double> serial;
+      for (unsigned int r = 0; r < n_ranks; ++r)
+        serial.insert(serial.end(), {0.1 * (k + r), -1. * k});
+      GridSums one(1);
+      one.terms(0) = serial;
+      one.reduce(MPI_COMM_SELF);
+      all_equal = all_equal && many.value(k) == one.value(0) && many.largest(k) == one.largest(0);
+    }
+  std::printf("%u sets in one reduction equal their serial sums: %s\n",
+              n_many,
+              all_equal ? "yes" : "no");
   return 0;
 }
