@@ -144,20 +144,6 @@ namespace vofdem
       return p;
     }
 
-    double
-    largest_of(const std::vector<double> &x)
-    {
-      double m      = 0;
-      bool   finite = true;
-      for (const double t : x)
-        {
-          const double b = std::abs(t);
-          m              = b > m ? b : m;
-          finite &= b <= std::numeric_limits<double>::max();
-        }
-      return finite ? m : std::numeric_limits<double>::infinity();
-    }
-
     // The reduction of each set's (largest term as the bits of a non-negative double,
     // which order like the doubles; partial sum high; low) in one MPI_Allreduce: the
     // maximum of the first, the sums of the others. One element of the datatype per
@@ -211,18 +197,16 @@ namespace vofdem
     // ranks changed its class). The grid depends only on the largest term over
     // all ranks, so that the sums do not depend on the guess, nor on the ranks.
     // per set: the largest term's bits, high, low
+    // (without a last class, any class serves as the guess: 0)
     std::vector<std::int64_t> buffer(3 * n_sets, 0);
     for (unsigned int k = 0; k < n_sets; ++k)
       {
-        double largest;
-        if (grid_classes[k] != no_class)
-          {
-            const Partial p   = grid_sum(sets[k], grid_classes[k], largest);
-            buffer[3 * k + 1] = p.high;
-            buffer[3 * k + 2] = p.low;
-          }
-        else
-          largest = largest_of(sets[k]);
+        if (grid_classes[k] == no_class)
+          grid_classes[k] = 0;
+        double        largest;
+        const Partial p   = grid_sum(sets[k], grid_classes[k], largest);
+        buffer[3 * k + 1] = p.high;
+        buffer[3 * k + 2] = p.low;
         std::memcpy(&buffer[3 * k], &largest, sizeof(double));
       }
     if (n_ranks > 1)

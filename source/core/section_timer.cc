@@ -49,15 +49,6 @@ namespace vofdem
 
 
 
-  double
-  SectionTimer::seconds(const std::string &name) const
-  {
-    const auto it = std::find(names.begin(), names.end(), name);
-    return it == names.end() ? 0. : std::chrono::duration<double>(time[it - names.begin()]).count();
-  }
-
-
-
   void
   SectionTimer::print_wall_time_statistics(const MPI_Comm comm, std::ostream &out) const
   {

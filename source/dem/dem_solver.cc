@@ -1206,19 +1206,32 @@ namespace vofdem
     const double m = m_[k];
     const double d = 2 * r_[k];
     const double I = 0.1 * m * d * d;
+    Vector3      v;
+    const auto   x = to3<dim>(from3<dim>(next_location(k, props, v)));
+    for (unsigned int c = 0; c < 3; ++c)
+      {
+        out[c]     = x[c];
+        out[3 + c] = v[c];
+        out[6 + c] = props[omega + c] + 0.5 * dt_step / I * props[torque + c];
+      }
+    out[9] = props[quiet];
+  }
+
+
+
+  template <int dim>
+  inline DEM::Vector3
+  DEMSolver<dim>::next_location(const unsigned int k, const double *props, Vector3 &v) const
+  {
+    // step()'s first half kick and drift, in its operations (so in its bits)
     const double h = half_kick(k, props, dt_step);
     Vector3      x = to3<dim>(*location_of[k]);
     for (unsigned int c = 0; c < 3; ++c)
       {
-        const double v = props[velocity + c] + h * props[force + c];
-        x[c] += dt_step * v;
-        out[3 + c] = v;
-        out[6 + c] = props[omega + c] + 0.5 * dt_step / I * props[torque + c];
+        v[c] = props[velocity + c] + h * props[force + c];
+        x[c] += dt_step * v[c];
       }
-    x = to3<dim>(from3<dim>(x));
-    for (unsigned int c = 0; c < 3; ++c)
-      out[c] = x[c];
-    out[9] = props[quiet];
+    return x;
   }
 
 
@@ -1699,11 +1712,9 @@ namespace vofdem
           const double *props = properties_of[k];
           if (sleeping && props[quiet] >= sleep_time)
             continue;
-          Vector3      x = to3<dim>(*location_of[k]);
-          const double h = half_kick(k, props, dt_step);
-          for (unsigned int c = 0; c < 3; ++c)
-            x[c] += dt_step * (props[velocity + c] + h * props[force + c]);
-          move = std::max(move, (x - position_at_rebuild[k]).norm_square());
+          Vector3 v;
+          move =
+            std::max(move, (next_location(k, props, v) - position_at_rebuild[k]).norm_square());
         }
     set[1 + dim + 7][0] = move;
 

@@ -1143,21 +1143,20 @@ namespace vofdem
         energy.clear(); // (keeps the memory: no allocation from step to step)
         for (unsigned int c = 0; c < dim; ++c)
           centre[c]->clear();
+        for (const auto &particle : particle_handler)
+          {
+            const auto   props = particle.get_properties();
+            const double d     = props[diameter_index];
+            double       v2    = 0;
+            for (unsigned int c = 0; c < dim; ++c)
+              v2 += props[velocity_index + c] * props[velocity_index + c];
+            const double mass = density * numbers::PI * d * d * d / 6.;
+            energy.push_back(0.5 * mass * v2);
+            const Point<dim> &x = particle.get_location();
+            for (unsigned int c = 0; c < dim; ++c)
+              centre[c]->push_back(x[c]);
+          }
       }
-    if (!statistics_fill)
-      for (const auto &particle : particle_handler)
-        {
-          const auto   props = particle.get_properties();
-          const double d     = props[diameter_index];
-          double       v2    = 0;
-          for (unsigned int c = 0; c < dim; ++c)
-            v2 += props[velocity_index + c] * props[velocity_index + c];
-          const double mass = density * numbers::PI * d * d * d / 6.;
-          energy.push_back(0.5 * mass * v2);
-          const Point<dim> &x = particle.get_location();
-          for (unsigned int c = 0; c < dim; ++c)
-            centre[c]->push_back(x[c]);
-        }
     statistic_sums.reduce(comm);
     const unsigned long long n = particle_handler.n_global_particles();
     statistics.add_integer("particles", n);

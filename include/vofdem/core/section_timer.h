@@ -58,10 +58,6 @@ namespace vofdem
     void
     print_wall_time_statistics(const MPI_Comm comm, std::ostream &out) const;
 
-    /** The accumulated seconds of a section on this rank (0 if never entered). */
-    double
-    seconds(const std::string &name) const;
-
   private:
     unsigned int
     find(const char *name)

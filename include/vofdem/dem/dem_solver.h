@@ -275,6 +275,12 @@ namespace vofdem
     /** The ghost_values doubles of grain k at the start of the next step of length dt_step. */
     void
     pack_next_ghost_values(const unsigned int k, double *out) const;
+    /**
+     * Where an awake grain k will be after the next step's drift (step length dt_step),
+     * and its velocity then (`v`): the predicted move and the early ghost state.
+     */
+    DEM::Vector3
+    next_location(const unsigned int k, const double *props, DEM::Vector3 &v) const;
     /** Complete an exchange in flight and drop what it brought. */
     void
     cancel_ghost_exchange();
