@@ -1238,6 +1238,27 @@ namespace vofdem
 
   template <int dim>
   void
+  DEMSolver<dim>::check_early_ghost_state() const
+  {
+    // What was sent at the end of the last step must be what this step's drift gave
+    // (the send buffers may be read while the sends are in flight).
+    double now[ghost_values];
+    for (unsigned int p = 0; p < send_peers.size(); ++p)
+      for (unsigned int j = 0; j < send_grains[p].size(); ++j)
+        {
+          pack_ghost_values(send_grains[p][j], now);
+          if (!std::equal(now, now + ghost_values, &send_buffers[p][ghost_values * j]))
+            throw RunError("DEM (a bug): the ghost state sent at the end of step " +
+                           std::to_string(context.time.step - 1) + " differs from the state step " +
+                           std::to_string(context.time.step) + " gave grain " +
+                           std::to_string(grains[send_grains[p][j]]->get_id()) + ".");
+        }
+  }
+
+
+
+  template <int dim>
+  void
   DEMSolver<dim>::cancel_ghost_exchange()
   {
     if (!ghost_exchange_pending)
@@ -1382,6 +1403,8 @@ namespace vofdem
         // Sent at the end of the last step for a step of another length: not this state.
         if (ghost_exchange_pending && early_ghost_dt != dt)
           cancel_ghost_exchange();
+        else if (ghost_exchange_pending && context.time.step % 64 == 0)
+          check_early_ghost_state();
         if (!ghost_exchange_pending)
           begin_ghost_exchange();
       }

@@ -281,6 +281,9 @@ namespace vofdem
      */
     DEM::Vector3
     next_location(const unsigned int k, const double *props, DEM::Vector3 &v) const;
+    /** RunError unless the early ghost state sent is the state the step gave (every 64 steps). */
+    void
+    check_early_ghost_state() const;
     /** Complete an exchange in flight and drop what it brought. */
     void
     cancel_ghost_exchange();
