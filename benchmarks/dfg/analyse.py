@@ -7,7 +7,8 @@
 2D-2: over t >= --from, the lift maxima (parabolic fit through the three samples around
 each) give the period; St = f D / U_mean (D = 0.1, U_mean = 1); c_D,max and c_L,max of the
 last full period; dp at t0 + 1/(2f), t0 the time of the last c_L maximum (linear
-interpolation). 2D-3: c_D,max and c_L,max with their times, dp at t = 8.
+interpolation); c_L,min of that period, the lift's half amplitude and offset. 2D-3:
+c_D,max and c_L,max with their times, dp at t = 8.
 Prints the values with the reference bounds/values of shared/reference/REFERENCE.md.
 """
 import argparse
@@ -85,6 +86,14 @@ def main():
         ok &= check("c_D,max", cd_max, 3.22, 3.24)
         ok &= check("c_L,max", cl_max, 0.99, 1.01)
         ok &= check("dp", dp_half, 2.46, 2.50)
+        # The lift is not symmetric about zero (the cylinder sits 5 mm below the channel's
+        # centre line): its minimum in the same period, half amplitude and offset.
+        low = [(tm, -v) for tm, v in peaks(t, [-c for c in cl], t_last - period)
+               if tm <= t_last + 1e-12]
+        if low:
+            cl_min = low[-1][1]
+            print("  c_L,min  %.5f   half amplitude %.5f, offset (mean of the extremes) %.5f" %
+                  (cl_min, (cl_max - cl_min) / 2, (cl_max + cl_min) / 2))
     else:
         i_d = max(range(len(cd)), key=lambda i: cd[i])
         i_l = max(range(len(cl)), key=lambda i: cl[i])
