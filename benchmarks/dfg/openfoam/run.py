@@ -18,7 +18,9 @@ its faces), c = 2 F / (rho U_mean^2 D), U_mean = 2 U / 3.
 usage:
   run.py --level 4 --dt 5e-4 --end 8 --out DIR                 (2D-2 from rest)
   run.py --level 5 --dt 4e-4 --end 7.5 --out DIR --map OTHER --map-time 5
-                                   (start from another case's state, mapped with mapFields)
+                                   (start from another case's state, mapped with mapFields;
+                                    a case keeps only its last two writes, every 0.5 s, so
+                                    run OTHER to end exactly at --map-time)
   run.py --level 4 --umax 0.3 --dt 1e-3 --end 6 --out DIR          (2D-1, run to steady)
   run.py --analyse DIR --from 5                          (only the analysis of a finished run)
 
