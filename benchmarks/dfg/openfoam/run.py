@@ -221,8 +221,6 @@ snGradSchemes { default corrected; }
 }
 PIMPLE { nOuterCorrectors 1; nCorrectors 3; nNonOrthogonalCorrectors 1; }
 """)
-    write(case, "system/mapFieldsDict", "dictionary", "mapFieldsDict",
-          "patchMap ();\ncuttingPatches ();\n")
 
 
 def history(case):
