@@ -5,14 +5,9 @@
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/mesh.h>
 #include <vofdem/core/parameters.h>
+#include <vofdem/core/physics_registry.h>
 #include <vofdem/core/scene.h>
 #include <vofdem/core/simulation.h>
-#include <vofdem/coupling/void_fraction.h>
-#include <vofdem/dem/dem_solver.h>
-#include <vofdem/fluid/fluid_solver.h>
-#include <vofdem/particles/particle_system.h>
-#include <vofdem/physics/scalar_field.h>
-#include <vofdem/vof/phase_fraction.h>
 
 #include <algorithm>
 #include <cctype>
@@ -40,20 +35,17 @@ namespace vofdem
       CheckpointParameters::declare_parameters(prm);
       Simulation<dim>::declare_parameters(prm);
       Adaptivity<dim>::declare_parameters(prm);
-      ParticleSystem<dim>::declare_parameters(prm);
-      ScalarField<dim>::declare_parameters(prm);
-      DEMSolver<dim>::declare_parameters(prm);
-      VoidFraction<dim>::declare_parameters(prm);
-      FluidSolver<dim>::declare_parameters(prm);
-      PhaseFraction<dim>::declare_parameters(prm);
+      const auto &physics = PhysicsRegistry<dim>::instance().entries();
+      for (const auto &entry : physics)
+        entry.declare_parameters(prm);
 
       prm.enter_subsection("Boundary conditions");
       for (const auto &name : boundary_names)
         {
           prm.enter_subsection(name);
-          ParticleSystem<dim>::declare_boundary_parameters(prm);
-          FluidSolver<dim>::declare_boundary_parameters(prm);
-          PhaseFraction<dim>::declare_boundary_parameters(prm);
+          for (const auto &entry : physics)
+            if (entry.declare_boundary_parameters)
+              entry.declare_boundary_parameters(prm);
           prm.leave_subsection();
         }
       prm.leave_subsection();

@@ -4,13 +4,8 @@
 #include <deal.II/numerics/data_out.h>
 
 #include <vofdem/core/input_error.h>
+#include <vofdem/core/physics_registry.h>
 #include <vofdem/core/simulation.h>
-#include <vofdem/coupling/void_fraction.h>
-#include <vofdem/dem/dem_solver.h>
-#include <vofdem/fluid/fluid_solver.h>
-#include <vofdem/particles/particle_system.h>
-#include <vofdem/physics/scalar_field.h>
-#include <vofdem/vof/phase_fraction.h>
 
 #include <boost/archive/text_iarchive.hpp>
 #include <boost/archive/text_oarchive.hpp>
@@ -141,22 +136,17 @@ namespace vofdem
     boundaries = mesh.boundary_info(dim);
     adaptivity.parse_parameters(prm, mesh.initial_refinement);
     prm.enter_subsection("Load balancing");
-    load_balance_frequency = prm.get_integer("Frequency");
-    cell_weight            = prm.get_integer("Cell weight");
-    particle_weight        = prm.get_integer("Particle weight");
-    contact_weight         = prm.get_integer("Contact weight");
-    maximum_imbalance      = prm.get_double("Maximum imbalance");
+    load_balance_frequency     = prm.get_integer("Frequency");
+    partition_weights.cell     = prm.get_integer("Cell weight");
+    partition_weights.particle = prm.get_integer("Particle weight");
+    partition_weights.contact  = prm.get_integer("Contact weight");
+    maximum_imbalance          = prm.get_double("Maximum imbalance");
     prm.leave_subsection();
     prm.enter_subsection("Mesh");
     mapping_degree = prm.get_integer("Mapping degree");
     prm.leave_subsection();
     if (control.method == SimulationControlParameters::Method::steady)
       {
-        check_input(FluidSolver<dim>::enabled(prm) && !ParticleSystem<dim>::enabled(prm) &&
-                      !ScalarField<dim>::enabled(prm),
-                    "`Method = steady` in `subsection Simulation control` needs the fluid "
-                    "(`Enabled = true` in `subsection Fluid`) and no particles or scalar "
-                    "field, which have no steady state; use `Method = transient`.");
         // One step per steady solve; `time` counts the cycles.
         time.steady       = true;
         control.time_step = 1;
@@ -188,10 +178,12 @@ namespace vofdem
                                   timer,
                                   control.random_seed,
                                   output.directory,
-                                  particles.get(),
-                                  fluid,
-                                  phase_fraction,
-                                  void_fraction};
+                                  output.write_particles,
+                                  adaptivity.enabled() ?
+                                    static_cast<int>(adaptivity.maximum_level()) :
+                                    -1,
+                                  partition_weights,
+                                  physics};
   }
 
 
@@ -263,70 +255,45 @@ namespace vofdem
   void
   Simulation<dim>::setup_physics(ParameterHandler &prm)
   {
-    const auto ctx = context();
-    if (ParticleSystem<dim>::enabled(prm))
-      {
-        particles = std::make_unique<ParticleSystem<dim>>(ctx);
-        particles->parse_parameters(prm);
-        physics.push_back(particles.get());
-      }
-    if (DEMSolver<dim>::enabled(prm))
-      {
-        check_input(particles != nullptr,
-                    "`subsection DEM` is enabled, but the scene has no particles: set "
-                    "`Enabled = true` in `subsection Particles`.");
-        auto dem = std::make_unique<DEMSolver<dim>>(context(), *particles);
-        dem->parse_parameters(prm);
-        physics.push_back(dem.get());
-        owned_physics.push_back(std::move(dem));
-      }
-    if (VoidFraction<dim>::enabled(prm))
-      {
-        check_input(DEMSolver<dim>::enabled(prm),
-                    "`subsection Coupling` is enabled, but `subsection DEM` is not: the "
-                    "coupling needs the grains of the DEM.");
-        auto coupling = std::make_unique<VoidFraction<dim>>(context());
-        coupling->parse_parameters(prm);
-        void_fraction = coupling.get();
-        physics.push_back(coupling.get());
-        owned_physics.push_back(std::move(coupling));
-      }
-    if (PhaseFraction<dim>::enabled(prm))
-      {
-        auto vof = std::make_unique<PhaseFraction<dim>>(context());
-        vof->parse_parameters(prm);
-        phase_fraction = vof.get();
-        physics.push_back(vof.get());
-        owned_physics.push_back(std::move(vof));
-      }
-    if (FluidSolver<dim>::enabled(prm))
-      {
-        auto solver = FluidSolver<dim>::create(context(), prm);
-        fluid       = solver.get();
-        physics.push_back(fluid);
-        owned_physics.push_back(std::move(solver));
-        if (void_fraction)
-          void_fraction->attach_fluid(*fluid);
-        if (phase_fraction)
-          phase_fraction->attach_fluid(*fluid);
-      }
-    if (ScalarField<dim>::enabled(prm))
-      {
-        auto field = std::make_unique<ScalarField<dim>>(context());
-        field->parse_parameters(prm);
-        physics.push_back(field.get());
-        owned_physics.push_back(std::move(field));
-      }
+    // Every physics the scene switches on, in the registry's order (each checks there
+    // what it needs of the physics built before it).
+    for (const auto &entry : PhysicsRegistry<dim>::instance().entries())
+      if (entry.enabled(prm))
+        {
+          owned_physics.push_back(entry.create(context(), prm));
+          physics.push_back(owned_physics.back().get());
+        }
+    if (time.steady)
+      for (const auto *p : physics)
+        check_input(p->has_steady_state(),
+                    "`Method = steady` in `subsection Simulation control` needs the fluid "
+                    "(`Enabled = true` in `subsection Fluid`) and no particles or scalar "
+                    "field, which have no steady state (`" +
+                      p->name() + "` has none); use `Method = transient`.");
+    check_input(!time.steady || !physics.empty(),
+                "`Method = steady` in `subsection Simulation control` needs the fluid "
+                "(`Enabled = true` in `subsection Fluid`); use `Method = transient`.");
 
-    if (particles)
-      {
-        particles->initialize();
-        triangulation.signals.weight.connect(
-          [this](const typename Triangulation<dim>::cell_iterator &cell,
-                 const typename Triangulation<dim>::CellStatus     status) -> unsigned int {
-            return partition_weight(cell, status);
-          });
-      }
+    // The coupled step: who does what in each stage. Two physics in one stage would make
+    // the result depend on the order they were built in.
+    for (auto *p : physics)
+      for (const Stage stage : p->stages())
+        {
+          auto &in_stage = stage_physics[static_cast<unsigned int>(stage)];
+          AssertThrow(in_stage == nullptr,
+                      ExcMessage(std::string("Two physics take part in the stage `") +
+                                 stage_name(stage) + "`: `" + in_stage->name() + "` and `" +
+                                 p->name() + "`."));
+          in_stage = p;
+        }
+
+    for (auto *p : physics)
+      p->connect();
+    triangulation.signals.weight.connect(
+      [this](const typename Triangulation<dim>::cell_iterator &cell,
+             const typename Triangulation<dim>::CellStatus     status) -> unsigned int {
+        return partition_weight(cell, status);
+      });
 
     // Every check that needs the whole scene, before any work.
     adaptivity.check(context());
@@ -340,11 +307,21 @@ namespace vofdem
 
   template <int dim>
   void
+  Simulation<dim>::advance_stage(const Stage stage)
+  {
+    if (auto *p = stage_physics[static_cast<unsigned int>(stage)])
+      p->advance(stage);
+  }
+
+
+
+  template <int dim>
+  void
   Simulation<dim>::change_mesh(const bool refine)
   {
     SectionTimer::Scope scope(timer, refine ? "mesh adaptation" : "repartition");
-    if (particles)
-      particles->update_cell_work(); // for `Contact weight`
+    for (auto *p : physics)
+      p->update_partition_work(); // for `Contact weight`
     for (auto *p : physics)
       p->prepare_for_mesh_change();
     if (refine)
@@ -383,11 +360,11 @@ namespace vofdem
   Simulation<dim>::partition_weight(const typename Triangulation<dim>::cell_iterator &cell,
                                     const typename Triangulation<dim>::CellStatus     status) const
   {
-    // step-68's weight, with the grains' contacts (the DEM's count) as extra work
-    return cell_weight +
-           (particles ? particle_weight * particles->n_particles_in_cell_or_children(cell, status) +
-                          contact_weight * particles->cell_work_in_cell_or_children(cell, status) :
-                        0);
+    // step-68's weight: the cell, and what the physics do in it (grains, contacts)
+    unsigned int weight = partition_weights.cell;
+    for (const auto *p : physics)
+      weight += p->partition_work(cell, static_cast<unsigned int>(status));
+    return weight;
   }
 
 
@@ -398,8 +375,8 @@ namespace vofdem
   {
     // The heaviest rank's weight over the mean, minus 1 (the partition's own
     // weights; one collective).
-    if (particles)
-      particles->update_cell_work();
+    for (auto *p : physics)
+      p->update_partition_work();
     double local = 0;
     for (const auto &cell : triangulation.active_cell_iterators())
       if (cell->is_locally_owned())
@@ -522,8 +499,7 @@ namespace vofdem
           }
       }
     for (auto *p : physics)
-      if (output.write_particles || p != particles.get())
-        p->write_output(output_index);
+      p->write_output(output_index);
     ++output_index;
   }
 
@@ -718,8 +694,8 @@ namespace vofdem
       {
         {
           SectionTimer::Scope scope(timer, "setup");
-          if (particles)
-            particles->insert_initial_particles();
+          for (auto *p : physics)
+            p->start_new_run();
           for (auto *p : physics)
             p->set_initial_conditions();
           for (unsigned int cycle = 0; cycle < adaptivity.initial_cycles(); ++cycle)
@@ -765,8 +741,15 @@ namespace vofdem
         time.time   = dt == remaining ? end : time.time + dt;
         ++time.step;
 
-        for (auto *p : physics)
-          p->advance();
+        // The coupled step (DESIGN.md): the grains of t_n give the void fraction, in which
+        // the free surface and the fluid advance to t_n+1; the grains then feel the fluid
+        // just solved and move to t_n+1 themselves.
+        advance_stage(Stage::void_fraction);
+        advance_stage(Stage::free_surface);
+        advance_stage(Stage::turbulence);
+        advance_stage(Stage::fluid);
+        advance_stage(Stage::grain_forces);
+        advance_stage(Stage::grain_motion);
 
         if (adaptivity.due(time.step))
           adapt_mesh();
@@ -785,13 +768,15 @@ namespace vofdem
           write_checkpoint();
         print_progress(false);
 
-        finished_early = false;
+        const Physics<dim> *finisher = nullptr;
         for (const auto *p : physics)
-          finished_early = finished_early || p->finished();
+          if (finisher == nullptr && p->finished())
+            finisher = p;
+        finished_early = finisher != nullptr;
         if (finished_early)
           {
-            pcout << "The stage ended at step " << time.step << ", t = " << time.time
-                  << " s (settle condition of `subsection DEM`)." << std::endl;
+            pcout << "The stage ended at step " << time.step << ", t = " << time.time << " s ("
+                  << finisher->finish_condition() << ")." << std::endl;
             break;
           }
       }
@@ -804,8 +789,9 @@ namespace vofdem
     std::string written = "statistics.csv";
     if (output.write_fields)
       written += output.format == "vtu" ? ", fields.pvd" : ", fields.xdmf";
-    if (particles && output.write_particles)
-      written += ", particles.pvd";
+    for (const auto *p : physics)
+      for (const auto &file : p->output_files())
+        written += ", " + file;
     if (last_checkpoint_step == time.step && time.step != resumed_step)
       written += ", checkpoint";
     pcout << "Finished at step " << time.step << ", t = " << time.time << " s. Results in '"

@@ -24,10 +24,12 @@
 #include <vofdem/core/exact_sum.h>
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/parameters.h>
+#include <vofdem/core/physics_registry.h>
 #include <vofdem/core/section_timer.h>
 #include <vofdem/core/statistics.h>
 #include <vofdem/coupling/drag_laws.h>
 #include <vofdem/coupling/void_fraction.h>
+#include <vofdem/dem/dem_solver.h>
 #include <vofdem/fluid/fluid_solver.h>
 #include <vofdem/particles/particle_system.h>
 
@@ -55,6 +57,58 @@ namespace vofdem
         , dof_handler(context.triangulation)
         , cache(context.triangulation, context.mapping)
     {}
+
+    /** K_pf and K_pf u_p from the per-cell sums in `accumulated` (which it zeroes) on the
+        cells the kernels reached, projected onto the Q1 field (lumped). */
+    void
+    assemble_exchange()
+    {
+      const unsigned int n_dofs = fe.n_dofs_per_cell();
+      const unsigned int stride = (dim + 1) * n_dofs; // K, then K u_p by component
+      exchange                  = 0;
+      for (unsigned int m = 0; m < dim; ++m)
+        exchange_velocity[m] = 0;
+      Vector<double>                       local(n_dofs);
+      std::vector<types::global_dof_index> cell_dofs(n_dofs);
+      for (const unsigned int c : touched)
+        {
+          std::copy(dofs.begin() + c * n_dofs, dofs.begin() + (c + 1) * n_dofs, cell_dofs.begin());
+          for (unsigned int m = 0; m <= dim; ++m)
+            {
+              for (unsigned int j = 0; j < n_dofs; ++j)
+                {
+                  local[j]                                 = accumulated[c * stride + m * n_dofs + j];
+                  accumulated[c * stride + m * n_dofs + j] = 0;
+                }
+              constraints.distribute_local_to_global(local,
+                                                     cell_dofs,
+                                                     m == 0 ? exchange : exchange_velocity[m - 1]);
+            }
+        }
+      finish_projection(exchange);
+      for (unsigned int m = 0; m < dim; ++m)
+        finish_projection(exchange_velocity[m]);
+    }
+
+    /** Add a grain's gamma and gamma u_p to `accumulated` with the weights that spread its
+        volume (grain g of compute()). */
+    void
+    accumulate_exchange(const unsigned int g, const double gamma, const Tensor<1, dim> &up)
+    {
+      const unsigned int n_dofs = fe.n_dofs_per_cell();
+      const unsigned int stride = (dim + 1) * n_dofs;
+      for (unsigned int e = grain_offset[g]; e < grain_offset[g + 1]; ++e)
+        {
+          const double *b   = &grain_weight[e * n_dofs];
+          double       *acc = &accumulated[grain_cell[e] * stride];
+          for (unsigned int j = 0; j < n_dofs; ++j)
+            {
+              acc[j] += gamma * b[j];
+              for (unsigned int m = 0; m < dim; ++m)
+                acc[(m + 1) * n_dofs + j] += gamma * up[m] * b[j];
+            }
+        }
+    }
 
     /** The end of a lumped projection onto the Q1 field: sum the assembled integrals over
         the ranks, divide by the lumped mass, fill the hanging nodes and the ghosts. */
@@ -112,6 +166,9 @@ namespace vofdem
     unsigned int   dem_force       = numbers::invalid_unsigned_int;
     unsigned int   added_mass_slot = 0, previous_velocity_slot = 0;
     unsigned int   drag_coefficient_slot = 0, drag_velocity_slot = 0;
+    /** The drag coefficient gamma of the grain's last force computation, from which the
+        exchange of the next fluid step is spread where the grain is then. */
+    unsigned int exchange_coefficient_slot = 0;
     Tensor<1, dim> pressure_force_sum, viscous_force_sum;
     /** Per locally owned grain (in the order of the cells and of particles_in_cell): its
         entries [offset[g], offset[g + 1]), each a cell reached by its kernel and the weights
@@ -253,16 +310,21 @@ namespace vofdem
   template <int dim>
   VoidFraction<dim>::VoidFraction(const SimulationContext<dim> &context)
       : context(context)
+      , particles(context.template find<ParticleSystem<dim>>())
       , data(std::make_unique<Data>(context))
   {
-    data->fluid_force = context.particles->layout().add("fluid_force", dim, true);
+    check_input(particles != nullptr,
+                "`subsection Coupling` is enabled, but the scene has no grains: enable "
+                "`subsection Particles` and `subsection DEM`.");
+    data->fluid_force = particles->layout().add("fluid_force", dim, true);
     // For `Fluid forces in sub-steps = updated`: the drag's gamma and u_f of the last update.
-    data->drag_coefficient_slot = context.particles->layout().add("drag_coefficient", 1, false);
-    data->drag_velocity_slot = context.particles->layout().add("drag_fluid_velocity", dim, false);
+    data->drag_coefficient_slot = particles->layout().add("drag_coefficient", 1, false);
+    data->drag_velocity_slot = particles->layout().add("drag_fluid_velocity", dim, false);
+    data->exchange_coefficient_slot = particles->layout().add("exchange_coefficient", 1, false);
     // The virtual mass C rho V_p, and u_f and the time of the last update (for du_f/dt).
-    data->added_mass_slot = context.particles->layout().add("added_mass", 1, false);
+    data->added_mass_slot = particles->layout().add("added_mass", 1, false);
     data->previous_velocity_slot =
-      context.particles->layout().add("previous_fluid_velocity", dim + 1, false);
+      particles->layout().add("previous_fluid_velocity", dim + 1, false);
   }
 
 
@@ -276,9 +338,6 @@ namespace vofdem
   void
   VoidFraction<dim>::parse_parameters(ParameterHandler &prm)
   {
-    check_input(context.particles != nullptr,
-                "`subsection Coupling` is enabled, but the scene has no grains: enable "
-                "`subsection Particles` and `subsection DEM`.");
     prm.enter_subsection("Coupling");
     data->filter_length = prm.get_double("Filter length");
     data->alpha_min     = prm.get_double("Minimum void fraction");
@@ -631,14 +690,14 @@ namespace vofdem
   VoidFraction<dim>::prepare()
   {
     auto &d = *data;
-    if (context.particles->layout().has("force"))
-      d.dem_force = context.particles->layout().index("force");
+    if (particles->layout().has("force"))
+      d.dem_force = particles->layout().index("force");
     // The unresolved assumption and the kernel's reach, before any work.
     d.d_max = 0;
-    for (const auto &particle : context.particles->handler())
-      d.d_max = std::max(d.d_max, particle.get_properties()[context.particles->diameter_slot()]);
+    for (const auto &particle : particles->handler())
+      d.d_max = std::max(d.d_max, particle.get_properties()[particles->diameter_slot()]);
     d.d_max = std::max(Utilities::MPI::max(d.d_max, context.mpi_communicator),
-                       context.particles->pouring() ? context.particles->largest_diameter() : 0.);
+                       particles->pouring() ? particles->largest_diameter() : 0.);
     if (d.restored_d_max >= 0)
       {
         // On resume: those of the run's start (grains may have left since).
@@ -703,11 +762,74 @@ namespace vofdem
 
 
   template <int dim>
-  void
-  VoidFraction<dim>::advance()
+  std::unique_ptr<VoidFraction<dim>>
+  VoidFraction<dim>::create(const SimulationContext<dim> &context, ParameterHandler &prm)
   {
-    compute();
-    compute_forces();
+    check_input(context.template find<DEMSolver<dim>>() != nullptr,
+                "`subsection Coupling` is enabled, but `subsection DEM` is not: the "
+                "coupling needs the grains of the DEM.");
+    auto coupling = std::make_unique<VoidFraction<dim>>(context);
+    coupling->parse_parameters(prm);
+    return coupling;
+  }
+
+
+
+  template <int dim>
+  void
+  VoidFraction<dim>::connect()
+  {
+    if (auto *fluid = context.template find<FluidSolver<dim>>())
+      attach_fluid(*fluid);
+  }
+
+
+
+  template <int dim>
+  void
+  VoidFraction<dim>::advance(const Stage stage)
+  {
+    if (stage == Stage::void_fraction)
+      {
+        compute();
+        spread_exchange();
+      }
+    else if (stage == Stage::grain_forces)
+      compute_forces();
+  }
+
+
+
+  template <int dim>
+  void
+  VoidFraction<dim>::spread_exchange()
+  {
+    // K_pf = sum of gamma_p b_i and K_pf <u_p> for the fluid step that follows, where the
+    // grains are now and with their velocities now; gamma_p is that of their last force
+    // computation (explicit in the coupling, as the force on the grain is).
+    auto &d = *data;
+    if (d.fluid == nullptr || !d.two_way)
+      return;
+    SectionTimer::Scope scope(context.timer, "coupling: exchange");
+    const auto         &handler  = particles->handler();
+    const unsigned int  velocity = particles->velocity_slot();
+    unsigned int        g        = 0; // grain, in the order of compute()
+    for (const auto &cell : context.triangulation.active_cell_iterators())
+      {
+        if (!cell->is_locally_owned() || handler.n_particles_in_cell(cell) == 0)
+          continue;
+        for (const auto &particle : handler.particles_in_cell(cell))
+          {
+            const auto     props = particle.get_properties();
+            Tensor<1, dim> up;
+            for (unsigned int c = 0; c < dim; ++c)
+              up[c] = props[velocity + c];
+            d.accumulate_exchange(g, props[d.exchange_coefficient_slot], up);
+            ++g;
+          }
+      }
+    AssertDimension(g + 1, d.grain_offset.size());
+    d.assemble_exchange();
   }
 
 
@@ -863,9 +985,9 @@ namespace vofdem
     const auto                      &fe         = fluid_dofs.get_fe();
     const FEValuesExtractors::Vector velocities(0);
     const FEValuesExtractors::Scalar pressure(dim);
-    auto                            &handler  = context.particles->handler();
-    const unsigned int               diameter = context.particles->diameter_slot();
-    const unsigned int               velocity = context.particles->velocity_slot();
+    auto                            &handler  = particles->handler();
+    const unsigned int               diameter = particles->diameter_slot();
+    const unsigned int               velocity = particles->velocity_slot();
     const unsigned int               n_dofs   = d.fe.n_dofs_per_cell();
     const QGauss<dim>                cell_quadrature(fe.degree + 1);
 
@@ -968,8 +1090,7 @@ namespace vofdem
     d.exchange_sum            = Tensor<1, dim>();
     d.pressure_force_sum      = Tensor<1, dim>();
     d.viscous_force_sum       = Tensor<1, dim>();
-    const unsigned int stride = (dim + 1) * n_dofs; // K, then K u_p by component
-    unsigned int       g      = 0;                  // grain, in the order of compute()
+    unsigned int g = 0; // grain, in the order of compute()
     for (const auto &cell : fluid_dofs.active_cell_iterators())
       {
         if (!cell->is_locally_owned())
@@ -1070,51 +1191,17 @@ namespace vofdem
                 if (d.dem_force != numbers::invalid_unsigned_int)
                   props[d.dem_force + c] += f[c] - old_total;
               }
-            props[d.drag_coefficient_slot] = d.updated ? gamma : 0.;
-            // The exchange, spread with the weights that spread the grain's volume.
-            for (unsigned int e = begin; e < end; ++e)
-              {
-                const double *b   = &d.grain_weight[e * n_dofs];
-                double       *acc = &d.accumulated[d.grain_cell[e] * stride];
-                for (unsigned int j = 0; j < n_dofs; ++j)
-                  {
-                    acc[j] += gamma * b[j];
-                    for (unsigned int m = 0; m < dim; ++m)
-                      acc[(m + 1) * n_dofs + j] += gamma * up[m] * b[j];
-                  }
-              }
+            props[d.drag_coefficient_slot]     = d.updated ? gamma : 0.;
+            props[d.exchange_coefficient_slot] = gamma;
+            // The exchange at this solution, for the momentum balance.
+            d.accumulate_exchange(g, gamma, up);
             ++k;
             ++g;
           }
       }
     AssertDimension(g + 1, d.grain_offset.size());
 
-    // Assemble K_pf and K_pf u_p on the cells the kernels reached, lumped projection.
-    d.exchange = 0;
-    for (unsigned int m = 0; m < dim; ++m)
-      d.exchange_velocity[m] = 0;
-    Vector<double> local(n_dofs);
-    for (const unsigned int c : d.touched)
-      {
-        std::copy(d.dofs.begin() + c * n_dofs,
-                  d.dofs.begin() + (c + 1) * n_dofs,
-                  cell_dofs.begin());
-        for (unsigned int m = 0; m <= dim; ++m)
-          {
-            for (unsigned int j = 0; j < n_dofs; ++j)
-              {
-                local[j] = d.accumulated[c * stride + m * n_dofs + j];
-                d.accumulated[c * stride + m * n_dofs + j] = 0;
-              }
-            d.constraints.distribute_local_to_global(local,
-                                                     cell_dofs,
-                                                     m == 0 ? d.exchange :
-                                                              d.exchange_velocity[m - 1]);
-          }
-      }
-    d.finish_projection(d.exchange);
-    for (unsigned int m = 0; m < dim; ++m)
-      d.finish_projection(d.exchange_velocity[m]);
+    d.assemble_exchange();
 
     // What the fluid feels at the same solution, int K (u_f - <u_p>) dV, from the Q1 fields
     // K and K u_p that CouplingCoefficients::fill() hands to the fluid's assembly, here at
@@ -1156,8 +1243,8 @@ namespace vofdem
   {
     SectionTimer::Scope scope(context.timer, "coupling: void fraction");
     auto               &d        = *data;
-    const auto         &handler  = context.particles->handler();
-    const unsigned int  diameter = context.particles->diameter_slot();
+    const auto         &handler  = particles->handler();
+    const unsigned int  diameter = particles->diameter_slot();
     const double        L2       = d.filter_length * d.filter_length;
     const unsigned int  n_q = Data::n_q, n_dofs = d.fe.n_dofs_per_cell();
     const unsigned int  stride = (dim + 1) * n_dofs;
@@ -1320,15 +1407,15 @@ namespace vofdem
             }
         }
     sums.resize(4); // and the sums of the grains' heights above the bed bottom and their count
-    for (const auto &particle : context.particles->handler())
+    for (const auto &particle : particles->handler())
       {
-        const double dp = particle.get_properties()[context.particles->diameter_slot()];
+        const double dp = particle.get_properties()[particles->diameter_slot()];
         sums[1] += dim == 3 ? M_PI * dp * dp * dp / 6 : M_PI * dp * dp / 4;
         sums[3] += d.up * particle.get_location() - d.bed_floor;
       }
     ExactSum::reduce(sums, context.mpi_communicator);
     const double solid = sums[0].value(), grains = sums[1].value();
-    const double n_grains = context.particles->handler().n_global_particles();
+    const double n_grains = particles->handler().n_global_particles();
     // A bed of uniform density from the bottom to H has its grain centres at H/2 on average.
     const double height = n_grains > 0 ? 2 * sums[3].value() / n_grains : 0.;
     statistics.add("bed_height", height);
@@ -1339,12 +1426,12 @@ namespace vofdem
         // the integral of -dp*/dz (from the quadrature points inside it: exact when z1 and
         // z2 lie on cell faces).
         std::vector<ExactSum> slab(3);
-        for (const auto &particle : context.particles->handler())
+        for (const auto &particle : particles->handler())
           {
             const double z = d.up * particle.get_location();
             if (z >= d.slab[0] && z < d.slab[1])
               {
-                const double dp = particle.get_properties()[context.particles->diameter_slot()];
+                const double dp = particle.get_properties()[particles->diameter_slot()];
                 slab[0] += dim == 3 ? M_PI * dp * dp * dp / 6 : M_PI * dp * dp / 4;
               }
           }
@@ -1462,7 +1549,7 @@ namespace vofdem
     void
     check(const SimulationContext<dim> &context) const override
     {
-      check_input(context.void_fraction != nullptr,
+      check_input(context.template find<VoidFraction<dim>>() != nullptr,
                   "The `void fraction` indicator in `subsection Adaptivity` needs "
                   "`Enabled = true` in `subsection Coupling`.");
     }
@@ -1470,13 +1557,15 @@ namespace vofdem
     void
     compute(const SimulationContext<dim> &context, Vector<float> &values) const override
     {
-      context.void_fraction->indicator(values);
+      context.template find<VoidFraction<dim>>()->indicator(values);
     }
   };
 
   template class VoidFraction<2>;
   template class VoidFraction<3>;
 } // namespace vofdem
+
+VOFDEM_REGISTER_PHYSICS(vofdem::VoidFraction, "coupling", 20)
 
 VOFDEM_REGISTER_MODEL(vofdem::RefinementIndicator,
                       vofdem::VoidFractionIndicator,

@@ -9,6 +9,7 @@
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/mesh.h>
 #include <vofdem/core/parameters.h>
+#include <vofdem/core/physics_registry.h>
 #include <vofdem/core/section_timer.h>
 #include <vofdem/core/statistics.h>
 #include <vofdem/dem/dem_solver.h>
@@ -1091,8 +1092,23 @@ namespace vofdem
 
 
   template <int dim>
+  std::unique_ptr<DEMSolver<dim>>
+  DEMSolver<dim>::create(const SimulationContext<dim> &context, ParameterHandler &prm)
+  {
+    auto *particles = context.template find<ParticleSystem<dim>>();
+    check_input(particles != nullptr,
+                "`subsection DEM` is enabled, but the scene has no particles: set "
+                "`Enabled = true` in `subsection Particles`.");
+    auto dem = std::make_unique<DEMSolver<dim>>(context, *particles);
+    dem->parse_parameters(prm);
+    return dem;
+  }
+
+
+
+  template <int dim>
   void
-  DEMSolver<dim>::advance()
+  DEMSolver<dim>::advance(const Stage)
   {
     if (fixed_grains)
       return; // a fixed bed: nothing moves, nothing to integrate
@@ -1805,3 +1821,5 @@ namespace vofdem
   template class DEMSolver<2>;
   template class DEMSolver<3>;
 } // namespace vofdem
+
+VOFDEM_REGISTER_PHYSICS(vofdem::DEMSolver, "dem", 10)

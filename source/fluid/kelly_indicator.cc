@@ -18,7 +18,7 @@ namespace vofdem
     void
     check(const SimulationContext<dim> &context) const override
     {
-      check_input(context.fluid != nullptr,
+      check_input(context.template find<FluidSolver<dim>>() != nullptr,
                   "`Indicators = kelly` in `subsection Adaptivity` estimates the fluid "
                   "velocity error, but the scene has no fluid: set `Enabled = true` in "
                   "`subsection Fluid`, or choose another indicator.");
@@ -27,7 +27,7 @@ namespace vofdem
     void
     compute(const SimulationContext<dim> &context, dealii::Vector<float> &indicator) const override
     {
-      context.fluid->velocity_error_estimate(indicator);
+      context.template find<FluidSolver<dim>>()->velocity_error_estimate(indicator);
     }
   };
 } // namespace vofdem

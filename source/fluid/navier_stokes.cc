@@ -332,7 +332,7 @@ namespace vofdem
     maximum_time_step() const override;
 
     void
-    advance() override;
+    advance(const Stage stage) override;
 
     void
     prepare_for_mesh_change() override;
@@ -2083,7 +2083,7 @@ namespace vofdem
 
   template <int dim>
   void
-  NavierStokes<dim>::advance()
+  NavierStokes<dim>::advance(const Stage)
   {
     SectionTimer::Scope scope(context.timer, "fluid");
     if (!context.time.steady)

@@ -22,7 +22,7 @@ namespace vofdem
     void
     check(const SimulationContext<dim> &context) const override
     {
-      check_input(context.particles != nullptr,
+      check_input(context.template find<ParticleSystem<dim>>() != nullptr,
                   "The `particle count` indicator in `subsection Adaptivity` needs "
                   "`Enabled = true` in `subsection Particles`.");
     }
@@ -30,7 +30,7 @@ namespace vofdem
     void
     compute(const SimulationContext<dim> &context, Vector<float> &indicator) const override
     {
-      const auto &handler = context.particles->handler();
+      const auto &handler = context.template find<ParticleSystem<dim>>()->handler();
       for (const auto &cell : context.triangulation.active_cell_iterators())
         if (cell->is_locally_owned())
           indicator[cell->active_cell_index()] = handler.n_particles_in_cell(cell);

@@ -15,6 +15,7 @@
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/mesh.h>
 #include <vofdem/core/parameters.h>
+#include <vofdem/core/physics_registry.h>
 #include <vofdem/core/section_timer.h>
 #include <vofdem/core/statistics.h>
 #include <vofdem/particles/particle_system.h>
@@ -857,8 +858,71 @@ namespace vofdem
 
 
   template <int dim>
+  std::vector<Stage>
+  ParticleSystem<dim>::stages() const
+  {
+    if (has_prescribed_motion())
+      return {Stage::grain_motion};
+    return {};
+  }
+
+
+
+  template <int dim>
   void
-  ParticleSystem<dim>::advance()
+  ParticleSystem<dim>::connect()
+  {
+    initialize();
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::start_new_run()
+  {
+    insert_initial_particles();
+  }
+
+
+
+  template <int dim>
+  unsigned int
+  ParticleSystem<dim>::partition_work(
+    const dealii::TriaIterator<dealii::CellAccessor<dim, dim>> &cell,
+    const unsigned int                                          status) const
+  {
+    const auto cell_status = static_cast<typename Triangulation<dim>::CellStatus>(status);
+    return context.partition_weights.particle *
+             n_particles_in_cell_or_children(cell, cell_status) +
+           context.partition_weights.contact * cell_work_in_cell_or_children(cell, cell_status);
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::update_partition_work()
+  {
+    update_cell_work();
+  }
+
+
+
+  template <int dim>
+  std::vector<std::string>
+  ParticleSystem<dim>::output_files() const
+  {
+    if (context.write_particles)
+      return {"particles.pvd"};
+    return {};
+  }
+
+
+
+  template <int dim>
+  void
+  ParticleSystem<dim>::advance(const Stage)
   {
     if (motion != "prescribed velocity")
       return;
@@ -1191,6 +1255,8 @@ namespace vofdem
   void
   ParticleSystem<dim>::write_output(const unsigned int index)
   {
+    if (!context.write_particles)
+      return;
     Particles::DataOut<dim> data_out;
     data_out.build_patches(particle_handler,
                            property_layout.component_names(),
@@ -1283,3 +1349,5 @@ namespace vofdem
   template class ParticleSystem<2>;
   template class ParticleSystem<3>;
 } // namespace vofdem
+
+VOFDEM_REGISTER_PHYSICS(vofdem::ParticleSystem, "particles", 0)

@@ -11,6 +11,7 @@
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <vofdem/core/physics_registry.h>
 #include <vofdem/core/exact_sum.h>
 #include <vofdem/core/function.h>
 #include <vofdem/core/parameters.h>
@@ -206,3 +207,5 @@ namespace vofdem
   template class ScalarField<2>;
   template class ScalarField<3>;
 } // namespace vofdem
+
+VOFDEM_REGISTER_PHYSICS(vofdem::ScalarField, "scalar field", 50)

@@ -1327,7 +1327,7 @@ namespace vofdem
 
   template <int dim>
   void
-  PhaseFraction<dim>::advance()
+  PhaseFraction<dim>::advance(const Stage)
   {
     auto               &d = *data;
     SectionTimer::Scope scope(context.timer, "vof");
@@ -1855,7 +1855,7 @@ namespace vofdem
     void
     check(const SimulationContext<dim> &context) const override
     {
-      check_input(context.phase_fraction != nullptr,
+      check_input(context.template find<PhaseFraction<dim>>() != nullptr,
                   "`Indicators = interface` in `subsection Adaptivity` refines around the "
                   "free surface, but the scene has no phase fraction: set `Enabled = true` "
                   "in `subsection VOF`, or choose another indicator.");
@@ -1881,7 +1881,7 @@ namespace vofdem
     void
     compute(const SimulationContext<dim> &context, dealii::Vector<float> &indicator) const override
     {
-      context.phase_fraction->interface_band(band, indicator);
+      context.template find<PhaseFraction<dim>>()->interface_band(band, indicator);
     }
 
   private:

@@ -18,14 +18,12 @@
 #include <vofdem/core/statistics.h>
 #include <vofdem/core/time_state.h>
 
+#include <array>
 #include <memory>
 #include <vector>
 
 namespace vofdem
 {
-  template <int dim>
-  class ParticleSystem;
-
   /** Seconds since the program started (the `wall_time` column). */
   double
   wall_time();
@@ -57,6 +55,9 @@ namespace vofdem
     make_mesh();
     void
     setup_physics(dealii::ParameterHandler &prm);
+    /** The part of the physics of `stage` in the step. */
+    void
+    advance_stage(const Stage stage);
     void
     change_mesh(const bool refine);
     void
@@ -98,9 +99,7 @@ namespace vofdem
     Adaptivity<dim>             adaptivity;
     unsigned int                mapping_degree         = 1;
     unsigned int                load_balance_frequency = 0;
-    unsigned int                cell_weight            = 100;
-    unsigned int                particle_weight        = 10;
-    unsigned int                contact_weight         = 0;
+    PartitionWeights            partition_weights;
     double                      maximum_imbalance      = 0;
     /** imbalance() after the last repartition by `Maximum imbalance` (checkpointed). */
     double imbalance_after_partition = 0;
@@ -111,13 +110,11 @@ namespace vofdem
     std::unique_ptr<dealii::MappingQ<dim>>            mapping;
     TimeState                                         time;
 
-    std::unique_ptr<ParticleSystem<dim>>       particles;
-    FluidSolver<dim>                          *fluid          = nullptr;
-    PhaseFraction<dim>                        *phase_fraction = nullptr;
-    VoidFraction<dim>                         *void_fraction  = nullptr;
     std::vector<std::unique_ptr<Physics<dim>>> owned_physics;
-    /** Every physics in lifecycle order, the particles first. */
+    /** Every physics in the registry's order (of construction and of the lifecycle). */
     std::vector<Physics<dim> *> physics;
+    /** The physics of each stage of the coupled step, or nullptr. */
+    std::array<Physics<dim> *, n_stages> stage_physics{};
 
     Statistics                     statistics;
     PvdRecord                      field_pvd;

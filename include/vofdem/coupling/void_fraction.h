@@ -17,6 +17,8 @@ namespace vofdem
 {
   template <int dim>
   class FluidSolver;
+  template <int dim>
+  class ParticleSystem;
 
   /**
    * `subsection Coupling`: alpha_f = 1 - alpha_s on a continuous Q1 field. Each grain's
@@ -58,8 +60,24 @@ namespace vofdem
     void
     set_initial_conditions() override;
 
+    /** The grains, which it needs: an InputError without the DEM. */
+    static std::unique_ptr<VoidFraction<dim>>
+    create(const SimulationContext<dim> &context, dealii::ParameterHandler &prm);
+
+    std::vector<Stage>
+    stages() const override
+    {
+      return {Stage::void_fraction, Stage::grain_forces};
+    }
+
+    /** `void_fraction`: alpha_f and the exchange from the grains where they are;
+        `grain_forces`: the fluid forces on the grains from the fluid just solved. */
     void
-    advance() override;
+    advance(const Stage stage) override;
+
+    /** attach_fluid() to the scene's fluid, if it has one. */
+    void
+    connect() override;
 
     void
     finish_mesh_change() override;
@@ -108,8 +126,13 @@ namespace vofdem
     void
     compute_forces();
 
+    /** The exchange K_pf, K_pf <u_p> for the next fluid step, from the grains where they are. */
+    void
+    spread_exchange();
+
     struct Data;
     SimulationContext<dim> context;
+    ParticleSystem<dim>   *particles;
     std::unique_ptr<Data>  data;
   };
 } // namespace vofdem

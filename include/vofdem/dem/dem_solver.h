@@ -62,8 +62,19 @@ namespace vofdem
       return fixed_grains ? std::numeric_limits<double>::max() : time_step * coupling_interval;
     }
 
+    /** The grains, which it needs: an InputError without them. */
+    static std::unique_ptr<DEMSolver<dim>>
+    create(const SimulationContext<dim> &context, dealii::ParameterHandler &prm);
+
+    std::vector<Stage>
+    stages() const override
+    {
+      return {Stage::grain_motion};
+    }
+
+    /** Sub-steps of at most `Time step` up to the new time. */
     void
-    advance() override;
+    advance(const Stage stage) override;
 
     void
     finish_mesh_change() override;
@@ -91,6 +102,12 @@ namespace vofdem
     finished() const override
     {
       return settled;
+    }
+
+    std::string
+    finish_condition() const override
+    {
+      return "settle condition of `subsection DEM`";
     }
 
   private:

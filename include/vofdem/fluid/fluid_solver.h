@@ -97,6 +97,18 @@ namespace vofdem
     static std::unique_ptr<FluidSolver<dim>>
     create(const SimulationContext<dim> &context, dealii::ParameterHandler &prm);
 
+    std::vector<Stage>
+    stages() const override
+    {
+      return {Stage::fluid};
+    }
+
+    bool
+    has_steady_state() const override
+    {
+      return true;
+    }
+
     /** Kelly error estimate of the velocity, one value per active cell (locally owned entries). */
     virtual void
     velocity_error_estimate(dealii::Vector<float> &indicator) const = 0;

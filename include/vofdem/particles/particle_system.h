@@ -84,8 +84,33 @@ namespace vofdem
     double
     maximum_time_step() const override;
 
+    /** `grain_motion` with `Motion = prescribed velocity`, else none. */
+    std::vector<Stage>
+    stages() const override;
+
+    /** The prescribed motion over the step (midpoint rule). */
     void
-    advance() override;
+    advance(const Stage stage) override;
+
+    /** Every physics is built and has added its slots: initialize(). */
+    void
+    connect() override;
+
+    /** insert_initial_particles(). */
+    void
+    start_new_run() override;
+
+    /** `Particle weight` per particle and `Contact weight` per unit of cell work. */
+    unsigned int
+    partition_work(const dealii::TriaIterator<dealii::CellAccessor<dim, dim>> &cell,
+                   const unsigned int status) const override;
+
+    /** update_cell_work(). */
+    void
+    update_partition_work() override;
+
+    std::vector<std::string>
+    output_files() const override;
 
     void
     prepare_for_mesh_change() override;

@@ -67,8 +67,19 @@ namespace vofdem
     double
     maximum_time_step() const override;
 
+    std::vector<Stage>
+    stages() const override
+    {
+      return {Stage::free_surface};
+    }
+
+    /** alpha_1 from time.time - time.dt to time.time (eq. 3). */
     void
-    advance() override;
+    advance(const Stage stage) override;
+
+    /** attach_fluid() to the scene's fluid, if it has one. */
+    void
+    connect() override;
 
     void
     prepare_for_mesh_change() override;
