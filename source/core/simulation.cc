@@ -257,22 +257,30 @@ namespace vofdem
   {
     // Every physics the scene switches on, in the registry's order (each checks there
     // what it needs of the physics built before it).
-    for (const auto &entry : PhysicsRegistry<dim>::instance().entries())
+    const auto &registered = PhysicsRegistry<dim>::instance().entries();
+    if (time.steady)
+      {
+        bool steady_solver = false;
+        for (const auto &entry : registered)
+          if (entry.enabled(prm))
+            {
+              check_input(entry.has_steady_state,
+                          "`Method = steady` in `subsection Simulation control` needs the "
+                          "fluid (`Enabled = true` in `subsection Fluid`) and no particles "
+                          "or scalar field, which have no steady state (`" +
+                            entry.name + "` has none); use `Method = transient`.");
+              steady_solver = true;
+            }
+        check_input(steady_solver,
+                    "`Method = steady` in `subsection Simulation control` needs the fluid "
+                    "(`Enabled = true` in `subsection Fluid`); use `Method = transient`.");
+      }
+    for (const auto &entry : registered)
       if (entry.enabled(prm))
         {
           owned_physics.push_back(entry.create(context(), prm));
           physics.push_back(owned_physics.back().get());
         }
-    if (time.steady)
-      for (const auto *p : physics)
-        check_input(p->has_steady_state(),
-                    "`Method = steady` in `subsection Simulation control` needs the fluid "
-                    "(`Enabled = true` in `subsection Fluid`) and no particles or scalar "
-                    "field, which have no steady state (`" +
-                      p->name() + "` has none); use `Method = transient`.");
-    check_input(!time.steady || !physics.empty(),
-                "`Method = steady` in `subsection Simulation control` needs the fluid "
-                "(`Enabled = true` in `subsection Fluid`); use `Method = transient`.");
 
     // The coupled step: who does what in each stage. Two physics in one stage would make
     // the result depend on the order they were built in.

@@ -2,6 +2,7 @@
 #include <deal.II/base/bounding_box.h>
 #include <deal.II/base/quadrature_lib.h>
 
+#include <deal.II/distributed/solution_transfer.h>
 #include <deal.II/distributed/tria.h>
 
 #include <deal.II/dofs/dof_handler.h>
@@ -77,7 +78,7 @@ namespace vofdem
             {
               for (unsigned int j = 0; j < n_dofs; ++j)
                 {
-                  local[j]                                 = accumulated[c * stride + m * n_dofs + j];
+                  local[j] = accumulated[c * stride + m * n_dofs + j];
                   accumulated[c * stride + m * n_dofs + j] = 0;
                 }
               constraints.distribute_local_to_global(local,
@@ -151,7 +152,13 @@ namespace vofdem
     Tensor<1, dim>                             gravity;
     unsigned int                               fluid_force = 0;
     LinearAlgebra::distributed::Vector<double> fluid_fraction_old;
-    double                                     time_of_old = -1, time_of_new = -1;
+    /** The times of the grains that gave fluid_fraction_old and fluid_fraction (-1: none). */
+    double time_of_old = -1, time_of_new = -1;
+    /** alpha_f across a mesh change or a checkpoint: the rate of the next fluid step needs
+        the alpha_f of the grains before. */
+    std::unique_ptr<
+      parallel::distributed::SolutionTransfer<dim, LinearAlgebra::distributed::Vector<double>>>
+      transfer;
     /** Q1 fields on the void fraction's dofs: K_pf (kg/m^3/s) and K_pf <u_p> (one vector per
         component), spread with the grains' kernels, and the fluid velocity projected onto Q1
         (lumped), which the kernels average for the `filtered` velocity at a grain. */
@@ -163,12 +170,12 @@ namespace vofdem
     bool   viscous_force = true, updated = false;
     double virtual_mass = 0;
     /** The DEM's total force slot, if it has one. */
-    unsigned int   dem_force       = numbers::invalid_unsigned_int;
-    unsigned int   added_mass_slot = 0, previous_velocity_slot = 0;
-    unsigned int   drag_coefficient_slot = 0, drag_velocity_slot = 0;
+    unsigned int dem_force       = numbers::invalid_unsigned_int;
+    unsigned int added_mass_slot = 0, previous_velocity_slot = 0;
+    unsigned int drag_coefficient_slot = 0, drag_velocity_slot = 0;
     /** The drag coefficient gamma of the grain's last force computation, from which the
         exchange of the next fluid step is spread where the grain is then. */
-    unsigned int exchange_coefficient_slot = 0;
+    unsigned int   exchange_coefficient_slot = 0;
     Tensor<1, dim> pressure_force_sum, viscous_force_sum;
     /** Per locally owned grain (in the order of the cells and of particles_in_cell): its
         entries [offset[g], offset[g + 1]), each a cell reached by its kernel and the weights
@@ -318,8 +325,8 @@ namespace vofdem
                 "`subsection Particles` and `subsection DEM`.");
     data->fluid_force = particles->layout().add("fluid_force", dim, true);
     // For `Fluid forces in sub-steps = updated`: the drag's gamma and u_f of the last update.
-    data->drag_coefficient_slot = particles->layout().add("drag_coefficient", 1, false);
-    data->drag_velocity_slot = particles->layout().add("drag_fluid_velocity", dim, false);
+    data->drag_coefficient_slot     = particles->layout().add("drag_coefficient", 1, false);
+    data->drag_velocity_slot        = particles->layout().add("drag_fluid_velocity", dim, false);
     data->exchange_coefficient_slot = particles->layout().add("exchange_coefficient", 1, false);
     // The virtual mass C rho V_p, and u_f and the time of the last update (for du_f/dt).
     data->added_mass_slot = particles->layout().add("added_mass", 1, false);
@@ -577,7 +584,6 @@ namespace vofdem
     d.solid.reinit(d.lumped_mass);
     d.fluid_fraction.reinit(d.lumped_mass);
     d.fluid_fraction_old.reinit(d.lumped_mass);
-    d.time_of_new = -1; // no rate across a mesh change
     d.exchange.reinit(d.lumped_mass);
     for (unsigned int c = 0; c < dim; ++c)
       {
@@ -679,7 +685,7 @@ namespace vofdem
   VoidFraction<dim>::set_initial_conditions()
   {
     prepare();
-    compute();
+    compute(context.time.time);
     compute_forces();
   }
 
@@ -791,7 +797,8 @@ namespace vofdem
   {
     if (stage == Stage::void_fraction)
       {
-        compute();
+        // the grains are those of the start of the step
+        compute(context.time.time - context.time.dt);
         spread_exchange();
       }
     else if (stage == Stage::grain_forces)
@@ -836,13 +843,48 @@ namespace vofdem
 
   template <int dim>
   void
+  VoidFraction<dim>::prepare_for_mesh_change()
+  {
+    auto &d    = *data;
+    d.transfer = std::make_unique<
+      parallel::distributed::SolutionTransfer<dim, LinearAlgebra::distributed::Vector<double>>>(
+      d.dof_handler);
+    d.fluid_fraction.update_ghost_values();
+    d.transfer->prepare_for_coarsening_and_refinement(d.fluid_fraction);
+  }
+
+
+
+  template <int dim>
+  void
   VoidFraction<dim>::finish_mesh_change()
   {
-    // The fluid's solution is transferred after this physics (it comes later in the list):
-    // the forces and the exchange wait for the next step, which computes them before the
-    // fluid solves; the grains keep their fluid force until then.
+    // alpha_f of the grains before, on the new mesh, becomes the old one when compute()
+    // gives that of the grains now. The forces and the exchange wait for the next step
+    // (the fluid's solution is transferred after this physics); the grains keep their
+    // fluid force until then.
+    auto &d = *data;
     setup_dofs();
-    compute();
+    d.fluid_fraction.zero_out_ghost_values();
+    d.transfer->interpolate(d.fluid_fraction);
+    d.transfer.reset();
+    d.constraints.distribute(d.fluid_fraction);
+    d.fluid_fraction.update_ghost_values();
+    compute(context.time.time);
+  }
+
+
+
+  template <int dim>
+  void
+  VoidFraction<dim>::prepare_for_serialization()
+  {
+    auto &d    = *data;
+    d.transfer = std::make_unique<
+      parallel::distributed::SolutionTransfer<dim, LinearAlgebra::distributed::Vector<double>>>(
+      d.dof_handler);
+    d.fluid_fraction.update_ghost_values();
+    d.transfer->prepare_for_serialization(d.fluid_fraction);
   }
 
 
@@ -852,7 +894,8 @@ namespace vofdem
   VoidFraction<dim>::save_state() const
   {
     std::ostringstream out;
-    out << std::setprecision(17) << data->d_max << ' ' << data->filter_length;
+    out << std::setprecision(17) << data->d_max << ' ' << data->filter_length << ' '
+        << data->time_of_new;
     return out.str();
   }
 
@@ -863,7 +906,7 @@ namespace vofdem
   VoidFraction<dim>::load_state(const std::string &state)
   {
     std::istringstream in(state);
-    in >> data->restored_d_max >> data->restored_filter_length;
+    in >> data->restored_d_max >> data->restored_filter_length >> data->time_of_new;
     AssertThrow(!in.fail(),
                 ExcMessage("The checkpoint has no state of `subsection Coupling` (it was written "
                            "by an older vofdem): start the run again."));
@@ -875,11 +918,21 @@ namespace vofdem
   void
   VoidFraction<dim>::deserialize()
   {
-    // As after a mesh change: the grains' fluid forces come with their checkpointed
-    // properties, the exchange is computed again in the next step before the fluid solves.
+    // alpha_f of the grains before the checkpoint's step (the rate of the next fluid step
+    // needs it); the grains' fluid forces come with their checkpointed properties, the
+    // exchange is spread again in the next step before the fluid solves.
+    auto &d = *data;
     setup_dofs();
+    d.transfer = std::make_unique<
+      parallel::distributed::SolutionTransfer<dim, LinearAlgebra::distributed::Vector<double>>>(
+      d.dof_handler);
+    d.fluid_fraction.zero_out_ghost_values();
+    d.transfer->deserialize(d.fluid_fraction);
+    d.transfer.reset();
+    d.constraints.distribute(d.fluid_fraction);
+    d.fluid_fraction.update_ghost_values();
     prepare();
-    compute();
+    compute(context.time.time);
   }
 
 
@@ -1086,11 +1139,11 @@ namespace vofdem
     std::vector<Point<dim>>     unit;
     std::vector<Tensor<1, dim>> u, grad_p;
     std::vector<double>         alpha;
-    d.drag_sum                = Tensor<1, dim>();
-    d.exchange_sum            = Tensor<1, dim>();
-    d.pressure_force_sum      = Tensor<1, dim>();
-    d.viscous_force_sum       = Tensor<1, dim>();
-    unsigned int g = 0; // grain, in the order of compute()
+    d.drag_sum           = Tensor<1, dim>();
+    d.exchange_sum       = Tensor<1, dim>();
+    d.pressure_force_sum = Tensor<1, dim>();
+    d.viscous_force_sum  = Tensor<1, dim>();
+    unsigned int g       = 0; // grain, in the order of compute()
     for (const auto &cell : fluid_dofs.active_cell_iterators())
       {
         if (!cell->is_locally_owned())
@@ -1239,7 +1292,7 @@ namespace vofdem
 
   template <int dim>
   void
-  VoidFraction<dim>::compute()
+  VoidFraction<dim>::compute(const double grain_time)
   {
     SectionTimer::Scope scope(context.timer, "coupling: void fraction");
     auto               &d        = *data;
@@ -1374,10 +1427,15 @@ namespace vofdem
         d.constraints.distribute_local_to_global(local, cell_dofs, d.solid);
       }
     d.finish_projection(d.solid); // alpha_s at the nodes
-    d.fluid_fraction_old = d.fluid_fraction;
-    d.time_of_old        = d.time_of_new;
-    d.time_of_new        = context.time.time;
-    d.fluid_fraction     = 1.;
+    // A new state of the grains: the present alpha_f becomes the old one (the same state
+    // computed again, after a mesh change or on resume, replaces it).
+    if (grain_time != d.time_of_new)
+      {
+        d.fluid_fraction_old = d.fluid_fraction;
+        d.time_of_old        = d.time_of_new;
+        d.time_of_new        = grain_time;
+      }
+    d.fluid_fraction = 1.;
     d.fluid_fraction -= d.solid;
     d.fluid_fraction.update_ghost_values();
   }

@@ -90,7 +90,7 @@ namespace vofdem
     /** `Write particles` of `subsection Output`. */
     bool write_particles = true;
     /** The finest level adaptive refinement may reach, or -1 without adaptivity. */
-    int finest_level = -1;
+    int                     finest_level = -1;
     const PartitionWeights &partition_weights;
     /** Every physics of the scene built so far, in the order they were built (owned by
         Simulation<dim>; a physics built later is seen by one built earlier once the
@@ -173,13 +173,6 @@ namespace vofdem
     virtual void
     start_new_run()
     {}
-
-    /** Can it take part in `Method = steady` (one steady solve a step)? */
-    virtual bool
-    has_steady_state() const
-    {
-      return false;
-    }
 
     /** Work in `cell` beyond `Cell weight` for the partition (its grains, their
         contacts). `status` is the Triangulation's CellStatus as an integer. */

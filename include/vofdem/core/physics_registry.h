@@ -34,6 +34,9 @@ namespace vofdem
         empty. */
     std::function<void(dealii::ParameterHandler &)> declare_boundary_parameters;
     std::function<bool(dealii::ParameterHandler &)> enabled;
+    /** Can it take part in `Method = steady` (a static constexpr bool has_steady_state =
+        true of the class)? */
+    bool has_steady_state = false;
     std::function<std::unique_ptr<Physics<dim>>(const SimulationContext<dim> &,
                                                 dealii::ParameterHandler &)>
       create;
@@ -67,10 +70,16 @@ namespace vofdem
     struct HasBoundaryParameters : std::false_type
     {};
     template <typename T>
-    struct HasBoundaryParameters<
-      T,
-      std::void_t<decltype(T::declare_boundary_parameters(std::declval<dealii::ParameterHandler &>()))>>
-        : std::true_type
+    struct HasBoundaryParameters<T,
+                                 std::void_t<decltype(T::declare_boundary_parameters(
+                                   std::declval<dealii::ParameterHandler &>()))>> : std::true_type
+    {};
+
+    template <typename T, typename = void>
+    struct HasSteadyState : std::false_type
+    {};
+    template <typename T>
+    struct HasSteadyState<T, std::enable_if_t<T::has_steady_state>> : std::true_type
     {};
 
     template <typename T, int dim, typename = void>
@@ -102,8 +111,11 @@ namespace vofdem
         entry.declare_boundary_parameters = [](dealii::ParameterHandler &prm) {
           Model<dim>::declare_boundary_parameters(prm);
         };
-      entry.enabled = [](dealii::ParameterHandler &prm) { return Model<dim>::enabled(prm); };
-      entry.create  = [](const SimulationContext<dim> &context, dealii::ParameterHandler &prm) {
+      entry.enabled = [](dealii::ParameterHandler &prm) {
+        return Model<dim>::enabled(prm);
+      };
+      entry.has_steady_state = HasSteadyState<Model<dim>>::value;
+      entry.create = [](const SimulationContext<dim> &context, dealii::ParameterHandler &prm) {
         if constexpr (HasCreate<Model<dim>, dim>::value)
           return std::unique_ptr<Physics<dim>>(Model<dim>::create(context, prm));
         else
@@ -125,12 +137,12 @@ namespace vofdem
  * Register the physics class template `Model<dim>` for dim = 2 and 3 under `name`, built
  * in position `order` (see PhysicsEntry). Use it once, in the physics' own .cc file.
  */
-#define VOFDEM_REGISTER_PHYSICS(Model, name, order)                                            \
-  namespace                                                                                    \
-  {                                                                                            \
-    const bool VOFDEM_PHYSICS_CONCAT(vofdem_physics_registered_, __LINE__) =                   \
-      ::vofdem::PhysicsRegistry<2>::instance().add(                                            \
-        ::vofdem::internal::physics_entry<Model, 2>(name, order)) &&                           \
-      ::vofdem::PhysicsRegistry<3>::instance().add(                                            \
-        ::vofdem::internal::physics_entry<Model, 3>(name, order));                             \
+#define VOFDEM_REGISTER_PHYSICS(Model, name, order)                          \
+  namespace                                                                  \
+  {                                                                          \
+    const bool VOFDEM_PHYSICS_CONCAT(vofdem_physics_registered_, __LINE__) = \
+      ::vofdem::PhysicsRegistry<2>::instance().add(                          \
+        ::vofdem::internal::physics_entry<Model, 2>(name, order)) &&         \
+      ::vofdem::PhysicsRegistry<3>::instance().add(                          \
+        ::vofdem::internal::physics_entry<Model, 3>(name, order));           \
   }

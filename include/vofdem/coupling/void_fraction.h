@@ -80,7 +80,13 @@ namespace vofdem
     connect() override;
 
     void
+    prepare_for_mesh_change() override;
+
+    void
     finish_mesh_change() override;
+
+    void
+    prepare_for_serialization() override;
 
     void
     deserialize() override;
@@ -120,8 +126,9 @@ namespace vofdem
     void
     prepare();
 
+    /** alpha_f from the grains, whose state is that of `grain_time`. */
     void
-    compute();
+    compute(const double grain_time);
 
     void
     compute_forces();

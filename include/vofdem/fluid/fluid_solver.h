@@ -103,11 +103,8 @@ namespace vofdem
       return {Stage::fluid};
     }
 
-    bool
-    has_steady_state() const override
-    {
-      return true;
-    }
+    /** It can take part in `Method = steady` (one steady solve a step). */
+    static constexpr bool has_steady_state = true;
 
     /** Kelly error estimate of the velocity, one value per active cell (locally owned entries). */
     virtual void
