@@ -893,8 +893,7 @@ namespace vofdem
     const unsigned int                                          status) const
   {
     const auto cell_status = static_cast<typename Triangulation<dim>::CellStatus>(status);
-    return context.partition_weights.particle *
-             n_particles_in_cell_or_children(cell, cell_status) +
+    return context.partition_weights.particle * n_particles_in_cell_or_children(cell, cell_status) +
            context.partition_weights.contact * cell_work_in_cell_or_children(cell, cell_status);
   }
 

@@ -11,10 +11,10 @@
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/vector_tools.h>
 
-#include <vofdem/core/physics_registry.h>
 #include <vofdem/core/exact_sum.h>
 #include <vofdem/core/function.h>
 #include <vofdem/core/parameters.h>
+#include <vofdem/core/physics_registry.h>
 #include <vofdem/core/statistics.h>
 #include <vofdem/physics/scalar_field.h>
 

@@ -100,7 +100,7 @@ namespace vofdem
     unsigned int                mapping_degree         = 1;
     unsigned int                load_balance_frequency = 0;
     PartitionWeights            partition_weights;
-    double                      maximum_imbalance      = 0;
+    double                      maximum_imbalance = 0;
     /** imbalance() after the last repartition by `Maximum imbalance` (checkpointed). */
     double imbalance_after_partition = 0;
     /** The last imbalance() measured (column `partition_imbalance`; checkpointed). */
