@@ -191,6 +191,14 @@ vofdem_restart_test(coupling/settling_restart_np1 PRM scenes/coupling_settling_r
 # in quantities of 1e-17).
 vofdem_restart_test(coupling/settling_restart_np2 PRM scenes/coupling_settling_restart.prm RANKS 2 SPLIT_STEP 30
   TOLERANCES "-a 1e-12 -r 1e-7")
+# The coupled step in order: a grain at rest feels, in the DEM sub-steps of the first step,
+# the pressure gradient and the drag of the fluid that this step solved (analytic values
+# within 2e-3; the grain's velocity also to 1e-9 of the value measured when written). The
+# order of session 13 (forces before the fluid) gives 0 here.
+vofdem_reference_test(coupling/first_step PRM scenes/coupling_first_step.prm
+  CHECKS "mean_particle_velocity_x=0.00474221:2e-3,total_drag_force=9.71542e-6:2e-3,total_pressure_force=5.23599e-5:2e-3,mean_particle_velocity_x=0.00474409778610354:1e-9")
+vofdem_reference_test(coupling/first_step_np2 PRM scenes/coupling_first_step.prm RANKS 2
+  CHECKS "mean_particle_velocity_x=0.00474221:2e-3,total_drag_force=9.71542e-6:2e-3,total_pressure_force=5.23599e-5:2e-3,mean_particle_velocity_x=0.00474409778610354:1e-9")
 vofdem_reference_test(coupling/virtual_mass PRM scenes/coupling_virtual_mass.prm
   CHECKS "mean_particle_velocity_z=-0.00491235872154980:1e-6")
 # Pressure-gradient and viscous forces on fixed grains in Poiseuille flow (last row: each within
