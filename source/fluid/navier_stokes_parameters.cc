@@ -1,0 +1,459 @@
+// The entries of `subsection Fluid` and of the fluid's boundary conditions: their
+// declaration (FluidSolver<dim>) and their parsing and checks (NavierStokes<dim>).
+
+#include <vofdem/core/function.h>
+#include <vofdem/core/input_error.h>
+#include <vofdem/core/mesh.h>
+#include <vofdem/core/parameters.h>
+
+#include "navier_stokes.h"
+#include <cstdlib>
+
+namespace vofdem
+{
+  using namespace dealii;
+
+  template <int dim>
+  void
+  FluidSolver<dim>::declare_parameters(ParameterHandler &prm)
+  {
+    const std::string zeros   = dim == 2 ? "0; 0" : "0; 0; 0";
+    const std::string zeros_c = dim == 2 ? "0, 0" : "0, 0, 0";
+    prm.enter_subsection("Fluid");
+    prm.declare_entry("Enabled", "false", Patterns::Bool(), "Solve the Navier-Stokes equations?");
+    prm.declare_entry("Element",
+                      "taylor-hood",
+                      Patterns::Selection("taylor-hood|equal-order"),
+                      "`taylor-hood`: velocity Q(k), pressure Q(k-1), inf-sup stable, "
+                      "optional grad-div (`Grad-div coefficient`); needs k >= 2. "
+                      "`equal-order`: Q(k)/Q(k) with SUPG/PSPG/LSIC stabilisation; k = 1 "
+                      "or more.");
+    prm.declare_entry("Velocity degree",
+                      "2",
+                      Patterns::Integer(1, 4),
+                      "Polynomial degree k of the velocity.");
+    prm.declare_entry("Time scheme",
+                      "bdf2",
+                      Patterns::Selection("bdf1|bdf2"),
+                      "Implicit time integration with variable dt (the first step of BDF2 "
+                      "is BDF1). Ignored when `Method = steady` in `subsection "
+                      "Simulation control`.");
+    prm.declare_entry("Maximum CFL",
+                      "0",
+                      Patterns::Double(0),
+                      "If > 0, each dt is chosen so that max |u| dt / h = this value "
+                      "(h the smallest vertex distance of a cell), never above `Time "
+                      "step` in `subsection Simulation control` and growing at most "
+                      "20 % a step.");
+    prm.declare_entry("Viscous term",
+                      "stress",
+                      Patterns::Selection("stress|laplacian"),
+                      "`stress`: div(alpha tau) with the symmetric stress (variable mu "
+                      "and alpha allowed; outflow condition alpha (tau - p* I) n = 0). "
+                      "`laplacian`: mu laplace(u), for constant mu and alpha only; the "
+                      "outflow condition is then the classical do-nothing mu du/dn - p* n "
+                      "= 0 of the DFG reference values.");
+    prm.declare_entry("Grad-div coefficient",
+                      "0",
+                      Patterns::Double(0),
+                      "gamma (Pa s) of the grad-div term gamma (div(alpha u) + d alpha/dt, "
+                      "div v) for Taylor-Hood elements (equal order has its own LSIC term).");
+    prm.declare_entry("Weak no-slip penalty",
+                      "10",
+                      Patterns::Double(),
+                      "gamma > 0 of the symmetric Nitsche terms of `weak no-slip` "
+                      "boundaries: the penalty gamma k^2 alpha mu / h_n (u.t) (v.t), h_n the "
+                      "cell's extent normal to the face, k the velocity degree. Larger is "
+                      "closer to `no-slip` on a given mesh; the symmetric form needs gamma "
+                      "above an inverse-inequality constant of order one (k^2 is in the "
+                      "penalty already): 10 is safe.");
+    prm.declare_entry("Reference density",
+                      "auto",
+                      Patterns::Anything(),
+                      "rho_ref (kg/m^3) of p* = p - rho_ref g.(x - x_ref); `auto` takes the "
+                      "density if it is a constant. With rho_ref the water density the "
+                      "outlet condition p* = 0 is hydrostatic.");
+    prm.declare_entry("Reference point",
+                      zeros_c,
+                      Patterns::Anything(),
+                      "x_ref of p* (e.g. a point on the outlet water level).");
+    prm.declare_entry("Gravity", zeros_c, Patterns::Anything(), "g (m/s^2).");
+
+    const auto function =
+      [&](const std::string &name, const std::string &default_value, const std::string &doc) {
+        prm.enter_subsection(name);
+        declare_function(prm, default_value, doc);
+        prm.leave_subsection();
+      };
+    function("Density", "1", "Density rho(x, t) (kg/m^3).");
+    function("Viscosity", "1e-3", "Dynamic viscosity mu(x, t) (Pa s).");
+    function("Void fraction",
+             "1",
+             "Fluid volume fraction alpha_f(x, t) in (0, 1]; 1 without grains. Its "
+             "time derivative is taken with the time scheme's own weights.");
+    function("Exchange coefficient",
+             "0",
+             "Implicit momentum-exchange coefficient K_pf(x, t) of eq. 6 (kg/m^3/s).");
+    function("Particle velocity", zeros, "Grain velocity <u_p>(x, t) of eq. 6 (m/s).");
+    function("Body force",
+             zeros,
+             "Explicit force per volume f(x, t) (N/m^3), e.g. a manufactured-solution "
+             "source or the explicit part of R_pf.");
+    function("Initial velocity", zeros, "u at t = 0 (m/s).");
+    function("Exact solution",
+             "",
+             "If set (dim velocity components and p*), the errors against it are "
+             "written (velocity_error_l2, velocity_error_h1, pressure_error_l2).");
+
+    prm.enter_subsection("Nonlinear solver");
+    prm.declare_entry("Method",
+                      "newton",
+                      Patterns::Selection("newton|picard"),
+                      "`newton`: full Jacobian (quadratic convergence); `picard`: the "
+                      "convection linearised with the last velocity.");
+    prm.declare_entry("Tolerance",
+                      "1e-10",
+                      Patterns::Double(0),
+                      "Converged when the l2 norm of the residual is below this.");
+    prm.declare_entry("Relative tolerance",
+                      "0",
+                      Patterns::Double(0),
+                      "... or below this fraction of the step's first residual.");
+    prm.declare_entry("Maximum iterations",
+                      "20",
+                      Patterns::Integer(1),
+                      "More is an error (message with the residual history).");
+    prm.declare_entry("Jacobian reuse",
+                      "true",
+                      Patterns::Bool(),
+                      "Keep the factorized Jacobian (direct solver) or the preconditioner "
+                      "(GMRES) over iterations and steps while the residual falls by "
+                      "`Reuse contraction` per iteration; refresh it otherwise. Steps "
+                      "then cost a residual assembly and a triangular solve.");
+    prm.declare_entry("Reuse contraction",
+                      "0.1",
+                      Patterns::Double(0, 1),
+                      "Required residual reduction per iteration with a reused Jacobian.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Linear solver");
+    prm.declare_entry("Method",
+                      "direct",
+                      Patterns::Selection("direct|gmres"),
+                      "`direct`: a sparse direct solver (`Direct solver`; for 2D and small 3D). "
+                      "`gmres`: GMRES with `Preconditioner` (equal-order only).");
+    prm.declare_entry("Direct solver",
+                      "mumps",
+                      Patterns::Selection("mumps|klu"),
+                      "Amesos package of `Method = direct`: MUMPS (multifrontal, several "
+                      "times faster in 3D) or KLU.");
+    prm.declare_entry("Preconditioner",
+                      "ilu",
+                      Patterns::Selection("ilu|amg"),
+                      "Preconditioner of the monolithic matrix for GMRES: Trilinos ILU(k) "
+                      "(block Jacobi across ranks) or Trilinos ML AMG.");
+    prm.declare_entry("Relative tolerance",
+                      "1e-8",
+                      Patterns::Double(0),
+                      "GMRES stops at this fraction of the nonlinear residual.");
+    prm.declare_entry("Maximum iterations", "1000", Patterns::Integer(1), "GMRES iterations.");
+    prm.declare_entry("ILU fill", "1", Patterns::Double(0), "Fill level k of ILU(k).");
+    prm.declare_entry("Reuse preconditioner",
+                      "true",
+                      Patterns::Bool(),
+                      "Keep the preconditioner over the Newton iterations of a step while "
+                      "GMRES needs fewer than 100 iterations.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Forces");
+    prm.declare_entry("Boundary",
+                      "",
+                      Patterns::Anything(),
+                      "Name of the boundary whose force is written (force_x, force_y(, "
+                      "force_z), drag_coefficient, lift_coefficient); empty for none. The "
+                      "force is the weak residual tested with the boundary's shape "
+                      "functions (a volume integral, accurate to the solution's order).");
+    prm.declare_entry("Reference velocity",
+                      "1",
+                      Patterns::Double(0),
+                      "U of c = 2 F / (rho_ref U^2 L).");
+    prm.declare_entry("Reference length",
+                      "1",
+                      Patterns::Double(0),
+                      "L of c = 2 F / (rho_ref U^2 L): a length in 2D, an area in 3D.");
+    prm.leave_subsection();
+    prm.declare_entry("Pressure points",
+                      "",
+                      Patterns::Anything(),
+                      "Points, separated by ';', where p* is written (pressure_1, "
+                      "pressure_2, ...); with two points also pressure_difference = "
+                      "p*(1) - p*(2).");
+    prm.declare_entry("Flow rate boundaries",
+                      "",
+                      Patterns::Anything(),
+                      "Boundary names, comma separated: flow_rate_<name> = integral of "
+                      "alpha u.n (m^3/s, per unit depth in 2D).");
+    prm.declare_entry("Pressure drop boundaries",
+                      "",
+                      Patterns::Anything(),
+                      "Two boundary names 'a, b': pressure_drop = mean p* over a minus mean "
+                      "p* over b (Pa), for example the inlet and the outlet of a bed; empty "
+                      "for none.");
+    prm.leave_subsection();
+  }
+
+
+
+  template <int dim>
+  void
+  FluidSolver<dim>::declare_boundary_parameters(ParameterHandler &prm)
+  {
+    prm.declare_entry(
+      "Fluid",
+      "unset",
+      Patterns::Selection(
+        "unset|no-slip|weak no-slip|velocity|superficial velocity|slip|outflow|pressure"),
+      "The fluid condition: `no-slip` u = 0; `weak no-slip` u.n = 0 with "
+      "the tangential u = 0 imposed weakly (Nitsche, `Weak no-slip "
+      "penalty` of `subsection Fluid`): on a mesh that does not resolve the "
+      "boundary layer it acts as a wall function, and it tends to `no-slip` "
+      "as h -> 0; `velocity` u = `Fluid "
+      "velocity`; `superficial velocity` alpha_f u = `Fluid velocity` (an "
+      "inlet into a bed of grains that starts at the boundary: u = U / "
+      "alpha_f, scaled so that the flux of alpha_f u is that of U); `slip` u.n = 0 "
+      "with no tangential stress (symmetry); "
+      "`outflow` do-nothing (zero traction, p* = 0 on average, "
+      "hydrostatic when rho = rho_ref); `pressure` traction -p* n with p* = "
+      "`Fluid pressure`. Must be set on every boundary when `subsection "
+      "Fluid` is enabled.");
+    prm.declare_entry("Fluid pressure",
+                      "0",
+                      Patterns::Double(),
+                      "p* of a `pressure` boundary (Pa).");
+    prm.enter_subsection("Fluid velocity");
+    declare_function(prm,
+                     dim == 2 ? "0; 0" : "0; 0; 0",
+                     "Velocity of a `velocity` boundary, superficial velocity alpha_f u of a "
+                     "`superficial velocity` one.");
+    prm.leave_subsection();
+  }
+
+
+
+  template <int dim>
+  bool
+  FluidSolver<dim>::enabled(ParameterHandler &prm)
+  {
+    return subsection_enabled(prm, "Fluid");
+  }
+
+
+
+  template <int dim>
+  void
+  NavierStokes<dim>::parse_parameters(ParameterHandler &prm)
+  {
+    const std::string where = "subsection Fluid";
+    prm.enter_subsection("Fluid");
+    equal_order     = prm.get("Element") == "equal-order";
+    velocity_degree = prm.get_integer("Velocity degree");
+    check_input(equal_order || velocity_degree >= 2,
+                "`Element = taylor-hood` in `subsection Fluid` needs `Velocity degree` >= 2 "
+                "(Q2/Q1 or higher); for linear velocity set `Element = equal-order`.");
+    bdf2            = prm.get("Time scheme") == "bdf2";
+    max_cfl         = prm.get_double("Maximum CFL");
+    laplacian_form  = prm.get("Viscous term") == "laplacian";
+    grad_div        = prm.get_double("Grad-div coefficient");
+    nitsche_penalty = prm.get_double("Weak no-slip penalty");
+    check_input(nitsche_penalty > 0,
+                "`Weak no-slip penalty` in `subsection Fluid` must be > 0 (it is " +
+                  prm.get("Weak no-slip penalty") + "); 10 is a safe value.");
+    gravity         = get_point<dim>(prm, "Gravity", where);
+    reference_point = get_point<dim>(prm, "Reference point", where);
+
+    density.parse(prm, "Density", 1, where);
+    viscosity.parse(prm, "Viscosity", 1, where);
+    void_fraction.parse(prm, "Void fraction", 1, where);
+    exchange.parse(prm, "Exchange coefficient", 1, where);
+    particle_velocity.parse(prm, "Particle velocity", dim, where);
+    body_force.parse(prm, "Body force", dim, where);
+    initial_velocity.parse(prm, "Initial velocity", dim, where);
+    prm.enter_subsection("Exact solution");
+    has_exact_solution = !trim(prm.get("Function expression")).empty();
+    prm.leave_subsection();
+    if (has_exact_solution)
+      exact_solution.parse(prm, "Exact solution", dim + 1, where, true);
+
+    if (density.is_constant())
+      check_input(density.constant() > 0,
+                  "`Function expression` in `subsection Fluid / subsection Density` must be "
+                  "> 0.");
+    if (viscosity.is_constant())
+      check_input(viscosity.constant() > 0,
+                  "`Function expression` in `subsection Fluid / subsection Viscosity` must "
+                  "be > 0.");
+    if (void_fraction.is_constant())
+      check_input(void_fraction.constant() > 0 && void_fraction.constant() <= 1,
+                  "`Function expression` in `subsection Fluid / subsection Void fraction` "
+                  "must lie in (0, 1].");
+    check_input(!laplacian_form || (viscosity.is_constant() && void_fraction.is_constant()),
+                "`Viscous term = laplacian` in `subsection Fluid` needs a constant viscosity "
+                "and void fraction; use `Viscous term = stress`.");
+
+    const std::string rho_ref = trim(prm.get("Reference density"));
+    if (rho_ref == "auto")
+      {
+        check_input(density.is_constant(),
+                    "`Reference density = auto` in `subsection Fluid` needs a constant "
+                    "density; give rho_ref (e.g. the water density) as a number.");
+        reference_density = density.constant();
+      }
+    else
+      {
+        char *end         = nullptr;
+        reference_density = std::strtod(rho_ref.c_str(), &end);
+        check_input(*end == '\0' && reference_density >= 0,
+                    "`Reference density` in `subsection Fluid` must be `auto` or a number "
+                    ">= 0 (it is '" +
+                      rho_ref + "').");
+      }
+
+    prm.enter_subsection("Nonlinear solver");
+    newton            = prm.get("Method") == "newton";
+    newton_tolerance  = prm.get_double("Tolerance");
+    newton_relative   = prm.get_double("Relative tolerance");
+    newton_max        = prm.get_integer("Maximum iterations");
+    jacobian_reuse    = prm.get_bool("Jacobian reuse");
+    reuse_contraction = prm.get_double("Reuse contraction");
+    check_input(newton_tolerance > 0 || newton_relative > 0,
+                "`Tolerance` or `Relative tolerance` in `subsection Fluid / subsection "
+                "Nonlinear solver` must be > 0.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Linear solver");
+    linear_method        = prm.get("Method");
+    preconditioner       = prm.get("Preconditioner");
+    direct_solver        = prm.get("Direct solver");
+    linear_tolerance     = prm.get_double("Relative tolerance");
+    linear_max           = prm.get_integer("Maximum iterations");
+    ilu_fill             = prm.get_double("ILU fill");
+    reuse_preconditioner = prm.get_bool("Reuse preconditioner");
+    prm.leave_subsection();
+    check_input(linear_method == "direct" || equal_order,
+                "`Method = gmres` in `subsection Fluid / subsection Linear solver` works on the "
+                "monolithic matrix, whose pressure block is zero for Taylor-Hood elements: "
+                "use `Method = direct`, or `Element = equal-order`.");
+
+    prm.enter_subsection("Forces");
+    const std::string force_name = trim(prm.get("Boundary"));
+    if (!force_name.empty())
+      {
+        force_boundary =
+          context.boundaries.id(force_name, "Boundary` in `subsection Fluid / subsection Forces");
+        check_input(reference_density > 0,
+                    "The force coefficients of `subsection Fluid / subsection Forces` divide by "
+                    "`Reference density`, which is 0: set it > 0 in `subsection Fluid`.");
+      }
+    force_velocity = get_positive(prm, "Reference velocity", where + " / subsection Forces");
+    force_length   = get_positive(prm, "Reference length", where + " / subsection Forces");
+    prm.leave_subsection();
+
+    for (const auto &item : split_and_trim(prm.get("Pressure points"), ';'))
+      {
+        const auto numbers = split_and_trim(item, ',');
+        check_input(numbers.size() == dim,
+                    "`Pressure points` in `subsection Fluid`: '" + item + "' needs " +
+                      std::to_string(dim) + " comma-separated coordinates.");
+        Point<dim> p;
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            char *end = nullptr;
+            p[d]      = std::strtod(numbers[d].c_str(), &end);
+            check_input(*end == '\0',
+                        "`Pressure points` in `subsection Fluid`: '" + numbers[d] +
+                          "' is not a number.");
+          }
+        pressure_points.push_back(p);
+      }
+    for (const auto &name : split_and_trim(prm.get("Flow rate boundaries"), ','))
+      flow_rate_boundaries.push_back(
+        context.boundaries.id(name, "Flow rate boundaries` in `subsection Fluid"));
+    pressure_drop_boundaries.clear();
+    const auto drop_names = split_and_trim(prm.get("Pressure drop boundaries"), ',');
+    check_input(drop_names.empty() || drop_names.size() == 2,
+                "`Pressure drop boundaries` in `subsection Fluid` needs two boundary names "
+                "'a, b' (or nothing).");
+    for (const auto &name : drop_names)
+      pressure_drop_boundaries.push_back(
+        context.boundaries.id(name, "Pressure drop boundaries` in `subsection Fluid"));
+    prm.leave_subsection();
+
+    // Boundary conditions, by name.
+    pin_pressure = true;
+    prm.enter_subsection("Boundary conditions");
+    for (const auto &[id, boundary_name] : context.boundaries.names)
+      {
+        const std::string here = "subsection Boundary conditions / subsection " + boundary_name;
+        prm.enter_subsection(boundary_name);
+        const std::string type = prm.get("Fluid");
+        check_input(
+          type != "unset",
+          "Boundary '" + boundary_name +
+            "' has no fluid condition: set `Fluid = no-slip|weak no-slip|velocity|superficial "
+            "velocity|slip|outflow|pressure` in `" +
+            here + "`.");
+        FluidBoundary t    = type == "no-slip"      ? FluidBoundary::no_slip :
+                             type == "weak no-slip" ? FluidBoundary::weak_no_slip :
+                             type == "velocity"     ? FluidBoundary::velocity :
+                             type == "slip"         ? FluidBoundary::slip :
+                             type == "outflow"      ? FluidBoundary::outflow :
+                             type == "pressure"     ? FluidBoundary::pressure :
+                                                      FluidBoundary::superficial;
+        boundary_types[id] = t;
+        if (t == FluidBoundary::velocity || t == FluidBoundary::superficial)
+          {
+            prm.enter_subsection("Fluid velocity");
+            boundary_velocity[id] =
+              parse_function<dim>(prm, dim, here + " / subsection Fluid velocity");
+            prm.leave_subsection();
+          }
+        if (t == FluidBoundary::pressure)
+          boundary_pressure[id] = prm.get_double("Fluid pressure");
+        if (t == FluidBoundary::outflow || t == FluidBoundary::pressure)
+          pin_pressure = false;
+        if (t == FluidBoundary::weak_no_slip)
+          {
+            has_weak_walls = true;
+            // The force is the residual at the boundary's velocity dofs, which a weakly
+            // imposed tangential velocity leaves zero.
+            check_input(id != force_boundary,
+                        "`Boundary = " + boundary_name +
+                          "` in `subsection Fluid / subsection Forces` has `Fluid = weak "
+                          "no-slip`: forces are measured on `no-slip` boundaries only; set "
+                          "`Fluid = no-slip` in `" +
+                          here + "`.");
+          }
+        prm.leave_subsection();
+      }
+    prm.leave_subsection();
+  }
+
+
+
+  template void
+  FluidSolver<2>::declare_parameters(ParameterHandler &);
+  template void
+  FluidSolver<2>::declare_boundary_parameters(ParameterHandler &);
+  template bool
+  FluidSolver<2>::enabled(ParameterHandler &);
+  template void
+  NavierStokes<2>::parse_parameters(ParameterHandler &);
+  template void
+  FluidSolver<3>::declare_parameters(ParameterHandler &);
+  template void
+  FluidSolver<3>::declare_boundary_parameters(ParameterHandler &);
+  template bool
+  FluidSolver<3>::enabled(ParameterHandler &);
+  template void
+  NavierStokes<3>::parse_parameters(ParameterHandler &);
+} // namespace vofdem
