@@ -28,7 +28,7 @@
 #include <vofdem/core/physics_registry.h>
 #include <vofdem/core/section_timer.h>
 #include <vofdem/core/statistics.h>
-#include <vofdem/coupling/drag_laws.h>
+#include <vofdem/coupling/grain_force.h>
 #include <vofdem/coupling/void_fraction.h>
 #include <vofdem/dem/dem_solver.h>
 #include <vofdem/fluid/fluid_solver.h>
@@ -137,13 +137,58 @@ namespace vofdem
     int finest_level = -1;
 
     // forces and exchange
-    FluidSolver<dim>   *fluid     = nullptr;
-    Drag::Law           drag      = nullptr;
+    FluidSolver<dim> *fluid = nullptr;
+    /** The force models, in the order their forces are summed: the drag, the lift (if
+        any), then those of `Forces` in the registry's order. */
+    std::vector<std::unique_ptr<GrainForce<dim>>> forces;
+    /** Their sums over this rank's grains in the last force computation. */
+    std::vector<Tensor<1, dim>> force_sums;
+    GrainForceNeeds             needs;
+    FluidAtGrains<dim>          fluid_constants;
+    /** The arrays of one cell's grains (scratch, kept to avoid allocations). */
+    struct Batch
+    {
+      std::vector<double>         diameter, volume, void_fraction, drag_coefficient;
+      std::vector<Tensor<1, dim>> velocity, fluid_velocity, pressure_gradient, stress_divergence,
+        force, total;
+      std::vector<double *> properties;
+
+      void
+      resize(const unsigned int n)
+      {
+        for (auto *v : {&diameter, &volume, &void_fraction, &drag_coefficient})
+          v->resize(n);
+        for (auto *v :
+             {&velocity, &fluid_velocity, &pressure_gradient, &stress_divergence, &force, &total})
+          v->resize(n);
+        properties.resize(n);
+      }
+
+      GrainBatch<dim>
+      view()
+      {
+        GrainBatch<dim> b;
+        b.n                 = diameter.size();
+        b.diameter          = diameter.data();
+        b.volume            = volume.data();
+        b.void_fraction     = void_fraction.data();
+        b.velocity          = velocity.data();
+        b.fluid_velocity    = fluid_velocity.data();
+        b.pressure_gradient = pressure_gradient.data();
+        b.stress_divergence = stress_divergence.data();
+        b.properties        = properties.data();
+        b.drag_coefficient  = drag_coefficient.data();
+        b.force             = force.data();
+        return b;
+      }
+    } batch;
     bool                two_way   = true;
     bool                filtered  = true;
     double              bed_floor = 0, cross_section = 0;
     bool                bed_floor_given = false;
     std::vector<double> slab; // `Measurement slab`: z1, z2 or empty
+    /** `Coupling interval`: DEM steps per fluid step. */
+    unsigned int coupling_interval = 1;
     /** d_max and the filter length of the run's start, from a checkpoint (-1: none). */
     double restored_d_max = -1, restored_filter_length = -1;
     /** Unit vector against gravity (the DEM's), for the bed statistics. */
@@ -167,16 +212,14 @@ namespace vofdem
     /** div tau of the fluid, reconstructed on the Q1 field (weak form, lumped mass), by
         component, for the viscous force V_p div tau on the grains. */
     std::array<LinearAlgebra::distributed::Vector<double>, dim> stress_divergence;
-    bool   viscous_force = true, updated = false;
-    double virtual_mass = 0;
+    bool                                                        updated = false;
     /** The DEM's total force slot, if it has one. */
     unsigned int dem_force       = numbers::invalid_unsigned_int;
     unsigned int added_mass_slot = 0, previous_velocity_slot = 0;
     unsigned int drag_coefficient_slot = 0, drag_velocity_slot = 0;
     /** The drag coefficient gamma of the grain's last force computation, from which the
         exchange of the next fluid step is spread where the grain is then. */
-    unsigned int   exchange_coefficient_slot = 0;
-    Tensor<1, dim> pressure_force_sum, viscous_force_sum;
+    unsigned int exchange_coefficient_slot = 0;
     /** Per locally owned grain (in the order of the cells and of particles_in_cell): its
         entries [offset[g], offset[g + 1]), each a cell reached by its kernel and the weights
         b_i = sum_q w(x_q) phi_i(x_q) JxW_q / W_p of that cell's dofs (sum of all b_i: 1). */
@@ -187,7 +230,7 @@ namespace vofdem
     std::vector<std::pair<Point<dim>, Tensor<1, dim>>> planes;
     /** Sums of the last force computation (this rank): the drag on the grains, and the
         exchange the fluid feels at the same fluid solution, int K (u_f - <u_p>) dV. */
-    Tensor<1, dim> drag_sum, exchange_sum;
+    Tensor<1, dim> exchange_sum;
     /** Level and index of each active cell, by active cell index. */
     std::vector<std::pair<int, int>> cell_of_active;
 
@@ -239,9 +282,25 @@ namespace vofdem
                       "alpha_min in (0, 1): the fluid and the forces see max(alpha_f, alpha_min).");
     prm.declare_entry("Drag model",
                       "koch-hill",
-                      Patterns::Selection("koch-hill|schiller-naumann|di-felice"),
-                      "Drag on each grain (doc/models.md): Koch-Hill (the seed's eq. 7), "
-                      "Schiller-Naumann (a single sphere, no void fraction) or Di Felice.");
+                      Patterns::Selection(DragModelRegistry<dim>::instance().pattern()),
+                      "Drag on each grain (doc/models.md): " +
+                        DragModelRegistry<dim>::instance().documentation());
+    const std::string lift = LiftModelRegistry<dim>::instance().pattern();
+    prm.declare_entry("Lift model",
+                      "none",
+                      Patterns::Selection(lift.empty() ? "none" : "none|" + lift),
+                      "Lift on each grain (doc/models.md): `none`, or " +
+                        LiftModelRegistry<dim>::instance().documentation());
+    prm.declare_entry("Forces",
+                      "pressure gradient, viscous",
+                      Patterns::MultipleSelection(GrainForceRegistry<dim>::instance().pattern()),
+                      "The fluid's forces on each grain besides drag and lift, summed in a "
+                      "fixed order whatever the order of the list (doc/models.md): " +
+                        GrainForceRegistry<dim>::instance().documentation());
+    // each model's own subsection
+    DragModelRegistry<dim>::instance().declare_all_parameters(prm);
+    LiftModelRegistry<dim>::instance().declare_all_parameters(prm);
+    GrainForceRegistry<dim>::instance().declare_all_parameters(prm);
     prm.declare_entry("Two-way",
                       "true",
                       Patterns::Bool(),
@@ -260,20 +319,6 @@ namespace vofdem
                       "grain's kernel (the same weights that spread its volume and its "
                       "exchange, so the exchange the fluid feels is exactly minus the drag); "
                       "`interpolated` its value at the grain's centre.");
-    prm.declare_entry("Viscous force",
-                      "true",
-                      Patterns::Bool(),
-                      "Add V_p div tau to the force on each grain (seed Table 1), with div "
-                      "tau reconstructed on the Q1 field (weak form, lumped mass) and "
-                      "filtered with the grain's kernel.");
-    prm.declare_entry("Virtual mass coefficient",
-                      "0",
-                      Patterns::Double(0.),
-                      "C of the virtual (added) mass force C rho V_p (Du_f/Dt - du_p/dt): "
-                      "0.5 for a sphere (20 % of a glass grain's mass in water); 0 leaves it "
-                      "out, as the seed does. The DEM takes m + C rho V_p as the grain's "
-                      "inertia and C rho V_p du_f/dt (along the grain's path, from two "
-                      "coupling updates) as a force.");
     prm.declare_entry("Fluid forces in sub-steps",
                       "held",
                       Patterns::Selection("held|updated"),
@@ -323,15 +368,23 @@ namespace vofdem
     check_input(particles != nullptr,
                 "`subsection Coupling` is enabled, but the scene has no grains: enable "
                 "`subsection Particles` and `subsection DEM`.");
-    data->fluid_force = particles->layout().add("fluid_force", dim, true);
+    data->fluid_force = particles->layout().add(slots::fluid_force, dim, true);
     // For `Fluid forces in sub-steps = updated`: the drag's gamma and u_f of the last update.
-    data->drag_coefficient_slot     = particles->layout().add("drag_coefficient", 1, false);
-    data->drag_velocity_slot        = particles->layout().add("drag_fluid_velocity", dim, false);
-    data->exchange_coefficient_slot = particles->layout().add("exchange_coefficient", 1, false);
+    data->drag_coefficient_slot = particles->layout().add(slots::drag_coefficient, 1, false);
+    data->drag_velocity_slot    = particles->layout().add(slots::drag_fluid_velocity, dim, false);
+    data->exchange_coefficient_slot =
+      particles->layout().add(slots::exchange_coefficient, 1, false);
     // The virtual mass C rho V_p, and u_f and the time of the last update (for du_f/dt).
-    data->added_mass_slot = particles->layout().add("added_mass", 1, false);
+    data->added_mass_slot = particles->layout().add(slots::added_mass, 1, false);
     data->previous_velocity_slot =
-      particles->layout().add("previous_fluid_velocity", dim + 1, false);
+      particles->layout().add(slots::previous_fluid_velocity, dim + 1, false);
+    // What the DEM integrates between two updates.
+    FluidForceSlots fluid_slots;
+    fluid_slots.force            = data->fluid_force;
+    fluid_slots.drag_coefficient = data->drag_coefficient_slot;
+    fluid_slots.drag_velocity    = data->drag_velocity_slot;
+    fluid_slots.added_mass       = data->added_mass_slot;
+    particles->set_fluid_force_slots(fluid_slots);
   }
 
 
@@ -349,13 +402,33 @@ namespace vofdem
     data->filter_length = prm.get_double("Filter length");
     data->alpha_min     = prm.get_double("Minimum void fraction");
     data->cell_factor   = prm.get_double("Cell size factor");
-    data->drag          = Drag::by_name(prm.get("Drag model"));
     data->two_way       = prm.get_bool("Two-way");
     data->filtered      = prm.get("Fluid velocity at grains") == "filtered";
-    data->viscous_force = prm.get_bool("Viscous force");
-    data->virtual_mass  = prm.get_double("Virtual mass coefficient");
-    data->updated       = prm.get("Fluid forces in sub-steps") == "updated";
-    data->slab          = get_double_list(prm, "Measurement slab");
+    {
+      // The force models, each parsing its own subsection (inside this one).
+      auto &forces = data->forces;
+      forces.clear();
+      forces.push_back(
+        DragModelRegistry<dim>::instance().create(prm.get("Drag model"), "Drag model"));
+      if (prm.get("Lift model") != "none")
+        forces.push_back(
+          LiftModelRegistry<dim>::instance().create(prm.get("Lift model"), "Lift model"));
+      const auto chosen = Utilities::split_string_list(prm.get("Forces"));
+      for (const auto &name : GrainForceRegistry<dim>::instance().names())
+        if (std::find(chosen.begin(), chosen.end(), name) != chosen.end())
+          forces.push_back(GrainForceRegistry<dim>::instance().create(name, "Forces"));
+      data->needs = GrainForceNeeds();
+      for (auto &f : forces)
+        {
+          f->parse_parameters(prm);
+          f->set_slots(data->added_mass_slot, data->previous_velocity_slot);
+          data->needs.pressure_gradient |= f->needs().pressure_gradient;
+          data->needs.stress_divergence |= f->needs().stress_divergence;
+        }
+    }
+    data->updated           = prm.get("Fluid forces in sub-steps") == "updated";
+    data->coupling_interval = prm.get_integer("Coupling interval");
+    data->slab              = get_double_list(prm, "Measurement slab");
     check_input(data->slab.empty() || (data->slab.size() == 2 && data->slab[0] < data->slab[1]),
                 "`Measurement slab` in `" + where +
                   "` needs two heights 'z1, z2' with z1 < z2 (it is '" +
@@ -373,71 +446,6 @@ namespace vofdem
         }
     }
     prm.leave_subsection();
-    prm.enter_subsection("Adaptivity");
-    if (prm.get_integer("Frequency") > 0 || prm.get_integer("Initial cycles") > 0)
-      data->finest_level = prm.get_integer("Maximum level");
-    prm.leave_subsection();
-    if (FluidSolver<dim>::enabled(prm))
-      {
-        // The coupling reads the fluid's constants (constant density and viscosity).
-        prm.enter_subsection("Fluid");
-        const auto constant = [&](const std::string &name) {
-          prm.enter_subsection(name);
-          const std::string text = prm.get("Function expression");
-          prm.leave_subsection();
-          char        *end   = nullptr;
-          const double value = std::strtod(text.c_str(), &end);
-          check_input(end != text.c_str() && *end == '\0',
-                      "`subsection Coupling` needs a constant `" + name +
-                        "` in `subsection Fluid` (it is '" + text + "').");
-          return value;
-        };
-        data->rho                 = constant("Density");
-        data->mu                  = constant("Viscosity");
-        const std::string rho_ref = prm.get("Reference density");
-        data->rho_ref = rho_ref == "auto" ? data->rho : std::strtod(rho_ref.c_str(), nullptr);
-        data->gravity = get_point<dim>(prm, "Gravity", "subsection Fluid");
-        check_input(prm.get("Viscous term") == "stress",
-                    "`subsection Coupling` makes the void fraction vary: set `Viscous term = "
-                    "stress` in `subsection Fluid` (the `laplacian` form needs a constant one).");
-        prm.leave_subsection();
-        // The grains and the fluid must feel the same gravity (buoyancy comes from the
-        // fluid's pressure).
-        prm.enter_subsection("DEM");
-        const Point<3> g_dem = get_point<3>(prm, "Gravity", "subsection DEM");
-        prm.leave_subsection();
-        bool same = true;
-        for (unsigned int c = 0; c < dim; ++c)
-          same = same && std::abs(g_dem[c] - data->gravity[c]) <= 1e-12 * (1 + std::abs(g_dem[c]));
-        check_input(same,
-                    "`Gravity` differs between `subsection DEM` and `subsection Fluid`: with "
-                    "`subsection Coupling` both must be the same vector (the buoyancy of the "
-                    "grains comes from the fluid's pressure).");
-      }
-    {
-      prm.enter_subsection("DEM");
-      const Point<3> g = get_point<3>(prm, "Gravity", "subsection DEM");
-      // The DEM's `Planes` (checked by the DEM): the kernels stop at them too.
-      data->planes.clear();
-      for (const auto &[x, n] : get_planes(prm, "Planes", "subsection DEM"))
-        {
-          Point<dim>     point;
-          Tensor<1, dim> normal;
-          for (unsigned int c = 0; c < dim; ++c)
-            {
-              point[c]  = x[c];
-              normal[c] = n[c];
-            }
-          data->planes.emplace_back(point, normal);
-        }
-      prm.leave_subsection();
-      double norm = 0;
-      for (unsigned int c = 0; c < dim; ++c)
-        norm += g[c] * g[c];
-      norm = std::sqrt(norm);
-      for (unsigned int c = 0; c < dim; ++c)
-        data->up[c] = norm > 0 ? -g[c] / norm : (c == dim - 1 ? 1. : 0.);
-    }
     check_input(data->alpha_min > 0 && data->alpha_min < 1,
                 "`Minimum void fraction` in `" + where + "` must lie in (0, 1).");
   }
@@ -696,8 +704,8 @@ namespace vofdem
   VoidFraction<dim>::prepare()
   {
     auto &d = *data;
-    if (particles->layout().has("force"))
-      d.dem_force = particles->layout().index("force");
+    if (particles->layout().has(slots::force))
+      d.dem_force = particles->layout().index(slots::force);
     // The unresolved assumption and the kernel's reach, before any work.
     d.d_max = 0;
     for (const auto &particle : particles->handler())
@@ -785,8 +793,62 @@ namespace vofdem
   void
   VoidFraction<dim>::connect()
   {
-    if (auto *fluid = context.template find<FluidSolver<dim>>())
-      attach_fluid(*fluid);
+    auto &d        = *data;
+    d.finest_level = context.finest_level;
+
+    // The DEM sub-cycles in the fluid's step; its gravity points down into the bed and its
+    // `Planes` bound the kernels too.
+    auto *dem = context.template find<DEMSolver<dim>>();
+    dem->set_steps_per_fluid_step(d.coupling_interval);
+    const Tensor<1, 3> up = dem->up();
+    for (unsigned int c = 0; c < dim; ++c)
+      d.up[c] = up[c];
+    d.planes.clear();
+    for (const auto &[x, n] : dem->planes())
+      {
+        Point<dim>     point;
+        Tensor<1, dim> normal;
+        for (unsigned int c = 0; c < dim; ++c)
+          {
+            point[c]  = x[c];
+            normal[c] = n[c];
+          }
+        d.planes.emplace_back(point, normal);
+      }
+
+    auto *fluid = context.template find<FluidSolver<dim>>();
+    if (fluid == nullptr)
+      return;
+    // The forces read the fluid's constants (a constant density and viscosity).
+    const auto constants = fluid->constants();
+    check_input(constants.has_constant_density,
+                "`subsection Coupling` needs a constant `Density` in `subsection Fluid` (a "
+                "number in its `Function expression`).");
+    check_input(constants.has_constant_viscosity,
+                "`subsection Coupling` needs a constant `Viscosity` in `subsection Fluid` (a "
+                "number in its `Function expression`).");
+    d.rho                               = constants.density;
+    d.mu                                = constants.viscosity;
+    d.rho_ref                           = constants.reference_density;
+    d.gravity                           = constants.gravity;
+    d.fluid_constants.density           = d.rho;
+    d.fluid_constants.viscosity         = d.mu;
+    d.fluid_constants.reference_density = d.rho_ref;
+    d.fluid_constants.gravity           = d.gravity;
+    check_input(constants.stress_form,
+                "`subsection Coupling` makes the void fraction vary: set `Viscous term = "
+                "stress` in `subsection Fluid` (the `laplacian` form needs a constant one).");
+    // The grains and the fluid must feel the same gravity (buoyancy comes from the
+    // fluid's pressure).
+    const Tensor<1, 3> &g_dem = dem->gravity_vector();
+    bool                same  = true;
+    for (unsigned int c = 0; c < dim; ++c)
+      same = same && std::abs(g_dem[c] - d.gravity[c]) <= 1e-12 * (1 + std::abs(g_dem[c]));
+    check_input(same,
+                "`Gravity` differs between `subsection DEM` and `subsection Fluid`: with "
+                "`subsection Coupling` both must be the same vector (the buoyancy of the "
+                "grains comes from the fluid's pressure).");
+    attach_fluid(*fluid);
   }
 
 
@@ -1063,7 +1125,7 @@ namespace vofdem
                          update_gradients | update_normal_vectors | update_JxW_values);
     FEFaceValues<dim>                    ffq(context.mapping, d.fe, face_quadrature, update_values);
     std::vector<types::global_dof_index> cell_dofs(n_dofs);
-    if (d.filtered || d.viscous_force)
+    if (d.filtered || d.needs.stress_divergence)
       {
         std::array<Vector<double>, dim> local, local_tau;
         for (unsigned int c = 0; c < dim; ++c)
@@ -1102,7 +1164,7 @@ namespace vofdem
                       }
                   }
               }
-            if (d.viscous_force && cell->at_boundary())
+            if (d.needs.stress_divergence && cell->at_boundary())
               for (const auto f : cell->face_indices())
                 if (cell->face(f)->at_boundary())
                   {
@@ -1139,11 +1201,10 @@ namespace vofdem
     std::vector<Point<dim>>     unit;
     std::vector<Tensor<1, dim>> u, grad_p;
     std::vector<double>         alpha;
-    d.drag_sum           = Tensor<1, dim>();
-    d.exchange_sum       = Tensor<1, dim>();
-    d.pressure_force_sum = Tensor<1, dim>();
-    d.viscous_force_sum  = Tensor<1, dim>();
-    unsigned int g       = 0; // grain, in the order of compute()
+    d.exchange_sum = Tensor<1, dim>();
+    d.force_sums.assign(d.forces.size(), Tensor<1, dim>());
+    d.fluid_constants.time = context.time.time;
+    unsigned int g         = 0; // grain, in the order of compute()
     for (const auto &cell : fluid_dofs.active_cell_iterators())
       {
         if (!cell->is_locally_owned())
@@ -1171,66 +1232,63 @@ namespace vofdem
         FEValues<dim> fa(context.mapping, d.fe, at_grains, update_values);
         fa.reinit(vf_cell);
         fa.get_function_values(d.fluid_fraction, alpha);
+        // The fluid at the cell's grains, as arrays for the force models.
+        auto &b = d.batch;
+        b.resize(n);
         unsigned int k = 0;
         for (auto &particle : grains)
           {
-            AssertIndexRange(g + 1, d.grain_offset.size());
-            auto           props = particle.get_properties();
-            const double   dp    = props[diameter];
-            const double   vp    = dim == 3 ? M_PI * dp * dp * dp / 6 : M_PI * dp * dp / 4;
-            Tensor<1, dim> up;
+            AssertIndexRange(g + k + 1, d.grain_offset.size());
+            auto         props = particle.get_properties();
+            const double dp    = props[diameter];
+            b.diameter[k]      = dp;
+            b.volume[k]        = dim == 3 ? M_PI * dp * dp * dp / 6 : M_PI * dp * dp / 4;
             for (unsigned int c = 0; c < dim; ++c)
-              up[c] = props[velocity + c];
-            const unsigned int begin = d.grain_offset[g], end = d.grain_offset[g + 1];
+              b.velocity[k][c] = props[velocity + c];
+            b.properties[k] = props.data();
             // u_f = sum over the kernel's cells and dofs of b_i u~_i, and div tau likewise
             Tensor<1, dim> uf, div_tau;
-            if (d.filtered || d.viscous_force)
-              for (unsigned int e = begin; e < end; ++e)
+            if (d.filtered || d.needs.stress_divergence)
+              for (unsigned int e = d.grain_offset[g + k]; e < d.grain_offset[g + k + 1]; ++e)
                 {
                   const unsigned int             c = d.grain_cell[e];
-                  const double                  *b = &d.grain_weight[e * n_dofs];
+                  const double                  *w = &d.grain_weight[e * n_dofs];
                   const types::global_dof_index *i = &d.dofs[c * n_dofs];
                   for (unsigned int j = 0; j < n_dofs; ++j)
                     for (unsigned int m = 0; m < dim; ++m)
                       {
-                        uf[m] += b[j] * d.projected[m](i[j]);
-                        div_tau[m] += b[j] * d.stress_divergence[m](i[j]);
+                        uf[m] += w[j] * d.projected[m](i[j]);
+                        div_tau[m] += w[j] * d.stress_divergence[m](i[j]);
                       }
                 }
-            if (d.filtered)
-              u[k] = uf;
-            if (!d.viscous_force)
-              div_tau = 0;
-            const double         eps   = std::max(alpha[k], d.alpha_min);
-            const Tensor<1, dim> slip  = u[k] - up;
-            const double         gamma = d.drag(eps, slip.norm(), dp, d.rho, d.mu);
-            // drag, -V_p grad p with p = p* + rho_ref g.(x - x_ref), and V_p div tau
-            const Tensor<1, dim> f_pressure = -vp * (grad_p[k] + d.rho_ref * d.gravity);
-            const Tensor<1, dim> f_viscous  = vp * div_tau;
-            // Virtual mass: the force C rho V_p du_f/dt along the grain's path (the -du_p/dt
-            // part is the DEM's added inertia); nothing in the first update of a grain.
-            Tensor<1, dim> f_added;
-            if (d.virtual_mass > 0)
+            b.fluid_velocity[k]    = d.filtered ? uf : u[k];
+            b.stress_divergence[k] = div_tau;
+            b.pressure_gradient[k] = grad_p[k];
+            b.void_fraction[k]     = std::max(alpha[k], d.alpha_min);
+            b.total[k]             = Tensor<1, dim>();
+            ++k;
+          }
+
+        // Each model's force, summed in the models' fixed order: the drag first (its gamma
+        // is known to the others), then `Lift model`, then the list `Forces`.
+        const GrainBatch<dim> batch = b.view();
+        for (unsigned int m = 0; m < d.forces.size(); ++m)
+          {
+            d.forces[m]->compute(d.fluid_constants, batch);
+            for (unsigned int j = 0; j < n; ++j)
               {
-                const double m_added  = d.virtual_mass * d.rho * vp;
-                const double t_before = props[d.previous_velocity_slot + dim];
-                if (t_before > 0 && context.time.time > t_before)
-                  for (unsigned int c = 0; c < dim; ++c)
-                    f_added[c] = m_added * (u[k][c] - props[d.previous_velocity_slot + c]) /
-                                 (context.time.time - t_before);
-                props[d.added_mass_slot] = m_added;
-                if (context.time.time != t_before)
-                  {
-                    for (unsigned int c = 0; c < dim; ++c)
-                      props[d.previous_velocity_slot + c] = u[k][c];
-                    props[d.previous_velocity_slot + dim] =
-                      std::max(context.time.time, 1e-300); // > 0 marks "set"
-                  }
+                b.total[j] += b.force[j];
+                d.force_sums[m] += b.force[j];
               }
-            const Tensor<1, dim> f = gamma * slip + f_pressure + f_viscous + f_added;
-            d.drag_sum += gamma * slip;
-            d.pressure_force_sum += f_pressure;
-            d.viscous_force_sum += f_viscous;
+          }
+
+        for (unsigned int j = 0; j < n; ++j, ++g)
+          {
+            double *const         props = b.properties[j];
+            const Tensor<1, dim> &up    = b.velocity[j];
+            const Tensor<1, dim> &f     = b.total[j];
+            const double          gamma = b.drag_coefficient[j];
+            const Tensor<1, dim>  slip  = b.fluid_velocity[j] - up;
             // `updated`: the DEM adds gamma (u_f - u_p) itself in every sub-step. The DEM's
             // total force, with which its next sub-step starts (the first half kick of
             // velocity Verlet), takes the new fluid force in place of the old one.
@@ -1240,7 +1298,7 @@ namespace vofdem
                   props[d.fluid_force + c] +
                   props[d.drag_coefficient_slot] * (props[d.drag_velocity_slot + c] - up[c]);
                 props[d.fluid_force + c]        = d.updated ? f[c] - gamma * slip[c] : f[c];
-                props[d.drag_velocity_slot + c] = u[k][c];
+                props[d.drag_velocity_slot + c] = b.fluid_velocity[j][c];
                 if (d.dem_force != numbers::invalid_unsigned_int)
                   props[d.dem_force + c] += f[c] - old_total;
               }
@@ -1248,8 +1306,6 @@ namespace vofdem
             props[d.exchange_coefficient_slot] = gamma;
             // The exchange at this solution, for the momentum balance.
             d.accumulate_exchange(g, gamma, up);
-            ++k;
-            ++g;
           }
       }
     AssertDimension(g + 1, d.grain_offset.size());
@@ -1534,13 +1590,30 @@ namespace vofdem
     statistics.add("void_fraction_clipped_volume", sums[2].value());
     if (d.fluid != nullptr)
       {
-        std::vector<ExactSum> forces(4 * dim);
+        // The sums of the models by their columns (drag, exchange, pressure, viscous,
+        // lift: the first four always, for scripts; lift with a lift model).
+        const auto column_of = [&](const std::string &column) -> int {
+          if (column == "total_drag_force")
+            return 0;
+          if (column == "total_pressure_force")
+            return 2;
+          if (column == "total_viscous_force")
+            return 3;
+          if (column == "total_lift_force")
+            return 4;
+          return -1;
+        };
+        std::vector<ExactSum> forces(5 * dim);
+        bool                  has_lift = false;
         for (unsigned int c = 0; c < dim; ++c)
+          forces[dim + c] += d.exchange_sum[c];
+        for (unsigned int m = 0; m < d.forces.size(); ++m)
           {
-            forces[c] += d.drag_sum[c];
-            forces[dim + c] += d.exchange_sum[c];
-            forces[2 * dim + c] += d.pressure_force_sum[c];
-            forces[3 * dim + c] += d.viscous_force_sum[c];
+            const int column = column_of(d.forces[m]->statistics_column());
+            has_lift         = has_lift || column == 4;
+            if (column >= 0)
+              for (unsigned int c = 0; c < dim; ++c)
+                forces[column * dim + c] += d.force_sums[m][c];
           }
         ExactSum::reduce(forces, context.mpi_communicator);
         Tensor<1, dim> drag, exchange;
@@ -1561,6 +1634,13 @@ namespace vofdem
           }
         statistics.add("total_pressure_force", pressure_force.norm());
         statistics.add("total_viscous_force", viscous_force.norm());
+        if (has_lift)
+          {
+            Tensor<1, dim> lift_force;
+            for (unsigned int c = 0; c < dim; ++c)
+              lift_force[c] = forces[4 * dim + c].value();
+            statistics.add("total_lift_force", lift_force.norm());
+          }
         // V_p (-grad p + div tau) summed: the force of the fluid's stress without the drag
         // (zero in steady parallel flow, where the two balance).
         statistics.add("total_stress_force", (pressure_force + viscous_force).norm());

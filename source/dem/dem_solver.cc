@@ -266,11 +266,11 @@ namespace vofdem
     check_input(dim == 3, "`Enabled = true` in `subsection DEM` needs `Dimension = 3`.");
     velocity      = particles.velocity_slot();
     diameter      = particles.diameter_slot();
-    omega         = particles.layout().add("angular_velocity", 3, true);
-    force         = particles.layout().add("force", 3, true);
-    torque        = particles.layout().add("torque", 3, true);
-    quiet         = particles.layout().add("quiet_time", 1, false);
-    material_slot = particles.layout().add("material", 1, false);
+    omega         = particles.layout().add(slots::angular_velocity, 3, true);
+    force         = particles.layout().add(slots::force, 3, true);
+    torque        = particles.layout().add(slots::torque, 3, true);
+    quiet         = particles.layout().add(slots::quiet_time, 1, false);
+    material_slot = particles.layout().add(slots::material, 1, false);
     particles.set_cell_work_function([this](std::vector<unsigned int> &work) {
       count_contacts_per_cell(work);
     });
@@ -390,13 +390,6 @@ namespace vofdem
                   "` must be a file name without '/' (it is written "
                   "into the output folder).");
     prm.leave_subsection();
-
-    if (subsection_enabled(prm, "Coupling"))
-      {
-        prm.enter_subsection("Coupling");
-        coupling_interval = prm.get_integer("Coupling interval");
-        prm.leave_subsection();
-      }
 
     pairs_table.resize(n_materials * n_materials);
     wall_pairs.resize(n_materials);
@@ -1631,20 +1624,46 @@ namespace vofdem
 
 
   template <int dim>
+  Tensor<1, 3>
+  DEMSolver<dim>::up() const
+  {
+    double norm = 0;
+    for (unsigned int c = 0; c < 3; ++c)
+      norm += gravity[c] * gravity[c];
+    norm = std::sqrt(norm);
+    Tensor<1, 3> u;
+    for (unsigned int c = 0; c < 3; ++c)
+      u[c] = norm > 0 ? -gravity[c] / norm : (c == 2 ? 1. : 0.);
+    return u;
+  }
+
+
+
+  template <int dim>
+  std::vector<std::pair<Point<3>, Tensor<1, 3>>>
+  DEMSolver<dim>::planes() const
+  {
+    std::vector<std::pair<Point<3>, Tensor<1, 3>>> result;
+    for (const auto &[point, normal] : extra_planes)
+      result.emplace_back(Point<3>(point), normal);
+    return result;
+  }
+
+
+
+  template <int dim>
   void
   DEMSolver<dim>::find_coupling_slots()
   {
-    // The slots the coupling added after the DEM was made: its force on the grains, and
-    // the drag's gamma and u_f for `Fluid forces in sub-steps = updated`.
-    if (particles.layout().has("fluid_force"))
-      fluid_force = particles.layout().index("fluid_force");
-    if (particles.layout().has("drag_coefficient"))
+    // The slots through which the fluid acts on the grains, if a coupling set them: its
+    // held force, and the drag's gamma and u_f for `Fluid forces in sub-steps = updated`.
+    if (const FluidForceSlots *f = particles.fluid_force_slots())
       {
-        drag_coefficient = particles.layout().index("drag_coefficient");
-        drag_velocity    = particles.layout().index("drag_fluid_velocity");
+        fluid_force      = f->force;
+        drag_coefficient = f->drag_coefficient;
+        drag_velocity    = f->drag_velocity;
+        added_mass       = f->added_mass;
       }
-    if (particles.layout().has("added_mass"))
-      added_mass = particles.layout().index("added_mass");
   }
 
 

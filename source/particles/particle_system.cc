@@ -201,8 +201,8 @@ namespace vofdem
       : context(context)
       , cache(context.triangulation, context.mapping)
   {
-    velocity_index = property_layout.add("velocity", dim, true);
-    diameter_index = property_layout.add("diameter", 1, false);
+    velocity_index = property_layout.add(slots::velocity, dim, true);
+    diameter_index = property_layout.add(slots::diameter, 1, false);
   }
 
 
@@ -463,8 +463,8 @@ namespace vofdem
   ParticleSystem<dim>::initialize()
   {
     property_layout.freeze();
-    if (property_layout.has("material"))
-      material_index = property_layout.index("material");
+    if (property_layout.has(slots::material))
+      material_index = property_layout.index(slots::material);
     particle_handler.initialize(context.triangulation, context.mapping, property_layout.size());
     particle_handler.signals.particle_lost.connect(
       [this](const typename Particles::ParticleIterator<dim>         &particle,

@@ -54,6 +54,37 @@ namespace vofdem
     void
     set_initial_conditions() override;
 
+    /** The DEM sub-cycles within a step of the fluid of `n` of its own steps (set by the
+        coupling, which owns `Coupling interval`). */
+    void
+    set_steps_per_fluid_step(const unsigned int n)
+    {
+      coupling_interval = n;
+    }
+
+    /** Its own step (s). */
+    double
+    dem_time_step() const
+    {
+      return time_step;
+    }
+
+    /** g of `subsection DEM` (m/s^2). */
+    const dealii::Tensor<1, 3> &
+    gravity_vector() const
+    {
+      return gravity;
+    }
+
+    /** Against the DEM's gravity (for a bed's height), or +z without gravity. */
+    dealii::Tensor<1, 3>
+    up() const;
+
+    /** The planes of `Planes` (a point and the normal into the domain), where the
+        coupling's kernels stop too. */
+    std::vector<std::pair<dealii::Point<3>, dealii::Tensor<1, 3>>>
+    planes() const;
+
     /** `Time step` times the coupling interval (the DEM sub-cycles within the fluid's step). */
     double
     maximum_time_step() const override

@@ -106,6 +106,26 @@ namespace vofdem
     /** It can take part in `Method = steady` (one steady solve a step). */
     static constexpr bool has_steady_state = true;
 
+    /**
+     * The fluid's material constants as the models beside it read them (the coupling's
+     * grain forces): density and viscosity if they are constants (`has_constant_*`),
+     * rho_ref of p* = p - rho_ref g.(x - x_ref), g, and whether the viscous term is the
+     * stress form div(mu (grad u + grad u^T)).
+     */
+    struct Constants
+    {
+      bool                   has_constant_density   = false;
+      bool                   has_constant_viscosity = false;
+      double                 density                = 0;
+      double                 viscosity              = 0;
+      double                 reference_density      = 0;
+      dealii::Tensor<1, dim> gravity;
+      bool                   stress_form = true;
+    };
+
+    virtual Constants
+    constants() const = 0;
+
     /** Kelly error estimate of the velocity, one value per active cell (locally owned entries). */
     virtual void
     velocity_error_estimate(dealii::Vector<float> &indicator) const = 0;

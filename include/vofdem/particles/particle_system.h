@@ -13,6 +13,7 @@
 #include <vofdem/core/physics.h>
 #include <vofdem/core/pvd_record.h>
 #include <vofdem/particles/property_layout.h>
+#include <vofdem/particles/slots.h>
 
 #include <array>
 #include <functional>
@@ -182,6 +183,22 @@ namespace vofdem
       return particle_handler;
     }
 
+    /** Set by the physics that computes the fluid's forces on the grains (the coupling),
+        before initialize(). */
+    void
+    set_fluid_force_slots(const FluidForceSlots &slots)
+    {
+      fluid_slots     = slots;
+      has_fluid_slots = true;
+    }
+
+    /** The slots of the fluid's action on the grains, or nullptr without a coupling. */
+    const FluidForceSlots *
+    fluid_force_slots() const
+    {
+      return has_fluid_slots ? &fluid_slots : nullptr;
+    }
+
     /** What particles do at each boundary id. */
     const std::map<dealii::types::boundary_id, ParticleBoundary> &
     boundary_conditions() const
@@ -313,6 +330,8 @@ namespace vofdem
     double                                                 diameter = 1e-3;
     double                                                 density  = 2500;
     std::string                                            motion;
+    FluidForceSlots                                        fluid_slots;
+    bool                                                   has_fluid_slots = false;
     std::unique_ptr<dealii::FunctionParser<dim>>           velocity_function;
     double                                                 cfl = 0.5;
     std::map<dealii::types::boundary_id, ParticleBoundary> boundary_types;

@@ -1,0 +1,147 @@
+// The fluid forces on the grains (seed Table 1, eqs. 7-13): one model a file, chosen by name.
+#pragma once
+
+#include <deal.II/base/tensor.h>
+
+#include <vofdem/core/registry.h>
+
+#include <string>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace vofdem
+{
+  /** The fluid's constants that the force models read (from the fluid, parsed there). */
+  template <int dim>
+  struct FluidAtGrains
+  {
+    double density   = 0;
+    double viscosity = 0;
+    /** rho_ref of the reduced pressure p* = p - rho_ref g.(x - x_ref). */
+    double                 reference_density = 0;
+    dealii::Tensor<1, dim> gravity;
+    /** The time of the fluid solution the forces use (s). */
+    double time = 0;
+  };
+
+  /**
+   * The grains of one cell, as arrays (one entry per grain), for one call of each model:
+   * what the coupling knows of the fluid at them, and where the models write. No virtual
+   * call per grain: a model loops over the arrays itself.
+   */
+  template <int dim>
+  struct GrainBatch
+  {
+    unsigned int n = 0;
+    /** d (m) and V_p (m^3) */
+    const double *diameter = nullptr;
+    const double *volume   = nullptr;
+    /** alpha_f at the grain, clipped to `Minimum void fraction` */
+    const double *void_fraction = nullptr;
+    /** u_p and u_f at the grain (m/s) */
+    const dealii::Tensor<1, dim> *velocity       = nullptr;
+    const dealii::Tensor<1, dim> *fluid_velocity = nullptr;
+    /** grad p* and div tau at the grain (Pa/m), if a model asked for them */
+    const dealii::Tensor<1, dim> *pressure_gradient = nullptr;
+    const dealii::Tensor<1, dim> *stress_divergence = nullptr;
+    /** Each grain's property array (for models with a state of their own in a slot). */
+    double *const *properties = nullptr;
+    /** The drag model's gamma (kg/s) of F_D = gamma (u_f - u_p); set before the other
+        models run, so that lift models may use |F_D|. */
+    double *drag_coefficient = nullptr;
+    /** Where a model writes its force on each grain (N); zeroed before each model. */
+    dealii::Tensor<1, dim> *force = nullptr;
+  };
+
+  /** What a model needs the coupling to evaluate at the grains (the rest costs nothing). */
+  struct GrainForceNeeds
+  {
+    bool pressure_gradient = false;
+    bool stress_divergence = false;
+  };
+
+  /**
+   * A force of the fluid on each grain, other than the drag, and the base of the drag and
+   * lift models. A model declares its own `subsection` inside `subsection Coupling` (a
+   * static declare_parameters(prm), called there) and parses it in parse_parameters().
+   */
+  template <int dim>
+  class GrainForce
+  {
+  public:
+    virtual ~GrainForce() = default;
+
+    virtual void
+    parse_parameters(dealii::ParameterHandler &)
+    {}
+
+    virtual GrainForceNeeds
+    needs() const
+    {
+      return {};
+    }
+
+    /** The slots of its state (see slots.h), once the coupling has added them. */
+    virtual void
+    set_slots(const unsigned int /*added_mass*/, const unsigned int /*previous_fluid_velocity*/)
+    {}
+
+    /** The statistics column that sums this force over the grains, or "" for none. */
+    virtual std::string
+    statistics_column() const
+    {
+      return "";
+    }
+
+    /** Write the force on each grain of the batch into batch.force. */
+    virtual void
+    compute(const FluidAtGrains<dim> &fluid, const GrainBatch<dim> &batch) const = 0;
+  };
+
+  /** A drag law: gamma per grain into batch.drag_coefficient (the coupling writes
+      gamma (u_f - u_p) as the force, and spreads gamma into the fluid's exchange). */
+  template <int dim>
+  class DragModel : public GrainForce<dim>
+  {
+  public:
+    std::string
+    statistics_column() const override
+    {
+      return "total_drag_force";
+    }
+
+    /** gamma of every grain of the batch; writes batch.drag_coefficient only. */
+    virtual void
+    drag_coefficients(const FluidAtGrains<dim> &fluid, const GrainBatch<dim> &batch) const = 0;
+
+    void
+    compute(const FluidAtGrains<dim> &fluid, const GrainBatch<dim> &batch) const override
+    {
+      drag_coefficients(fluid, batch);
+      for (unsigned int k = 0; k < batch.n; ++k)
+        batch.force[k] = batch.drag_coefficient[k] * (batch.fluid_velocity[k] - batch.velocity[k]);
+    }
+  };
+
+  /** A lift force (seed eqs. 12-13): `Lift model` selects one (`none` by default). */
+  template <int dim>
+  class LiftModel : public GrainForce<dim>
+  {
+  public:
+    std::string
+    statistics_column() const override
+    {
+      return "total_lift_force";
+    }
+  };
+
+  template <int dim>
+  using DragModelRegistry = Registry<DragModel<dim>>;
+  template <int dim>
+  using LiftModelRegistry = Registry<LiftModel<dim>>;
+  template <int dim>
+  using GrainForceRegistry = Registry<GrainForce<dim>>;
+} // namespace vofdem

@@ -1,0 +1,31 @@
+// Di Felice drag: the Dallavalle sphere with the void-fraction exponent chi(Re).
+#include <vofdem/coupling/drag_laws.h>
+#include <vofdem/coupling/grain_force.h>
+
+namespace vofdem
+{
+  template <int dim>
+  class DiFeliceDrag : public DragModel<dim>
+  {
+  public:
+    static void
+    declare_parameters(dealii::ParameterHandler &)
+    {}
+
+    void
+    drag_coefficients(const FluidAtGrains<dim> &fluid, const GrainBatch<dim> &b) const override
+    {
+      for (unsigned int k = 0; k < b.n; ++k)
+        b.drag_coefficient[k] = Drag::di_felice(b.void_fraction[k],
+                                                (b.fluid_velocity[k] - b.velocity[k]).norm(),
+                                                b.diameter[k],
+                                                fluid.density,
+                                                fluid.viscosity);
+    }
+  };
+} // namespace vofdem
+
+VOFDEM_REGISTER_MODEL(vofdem::DragModel,
+                      vofdem::DiFeliceDrag,
+                      "di-felice",
+                      "Di Felice (1994): Dallavalle's sphere drag times eps^(2 - chi(Re)).")
