@@ -199,6 +199,11 @@ vofdem_reference_test(coupling/first_step PRM scenes/coupling_first_step.prm
   CHECKS "mean_particle_velocity_x=0.00474221:2e-3,total_drag_force=9.71542e-6:2e-3,total_pressure_force=5.23599e-5:2e-3,mean_particle_velocity_x=0.00474409778610354:1e-9")
 vofdem_reference_test(coupling/first_step_np2 PRM scenes/coupling_first_step.prm RANKS 2
   CHECKS "mean_particle_velocity_x=0.00474221:2e-3,total_drag_force=9.71542e-6:2e-3,total_pressure_force=5.23599e-5:2e-3,mean_particle_velocity_x=0.00474409778610354:1e-9")
+# A lift model added as one file (doc/extending.md's example, `Lift model = constant`): the
+# grain in fluid at rest feels the lift alone (analytic to 1e-12; the sum of the lift over the
+# grains in its column).
+vofdem_reference_test(coupling/constant_lift PRM scenes/coupling_constant_lift.prm
+  CHECKS "mean_particle_velocity_z=7.63943726841098e-05:1e-12,total_lift_force=1e-6:1e-14,total_drag_force<=1e-20")
 vofdem_reference_test(coupling/virtual_mass PRM scenes/coupling_virtual_mass.prm
   CHECKS "mean_particle_velocity_z=-0.00491235872154980:1e-6")
 # Pressure-gradient and viscous forces on fixed grains in Poiseuille flow (last row: each within
