@@ -7,7 +7,8 @@ vofdem_unit_test(exact_sum RANKS 2)
 vofdem_unit_test(grid_sum)
 vofdem_unit_test(grid_sum RANKS 2)
 vofdem_unit_test(weir_mesh TOLERANCES "-r 1e-6 -a 1e-12")
-vofdem_unit_test(dem_contact TOLERANCES "-r 1e-3 -a 1e-6")
+# The output prints 2 to 5 digits, repeated exactly on one rank: the default strict tolerances.
+vofdem_unit_test(dem_contact)
 vofdem_unit_test(drag_laws TOLERANCES "-r 1e-6 -a 1e-12")
 
 # --- scenes --------------------------------------------------------------------------

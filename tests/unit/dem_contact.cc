@@ -2,11 +2,14 @@
 // Hertz maximum overlap, maximum force and contact time (tests 1 and 2), the rebound
 // velocity ratio against the restitution coefficient (test 3), and the linear law's
 // contact time and restitution. Each check prints its relative error and fails above 1 %.
+// Newton's third law and the torques: the solver's contact_force() called for (i, j) and
+// (j, i) in an oblique impact of two unequal grains (see the last block).
 #include <vofdem/dem/contact_laws.h>
 
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string>
 #include <tuple>
 #include <utility>
 
@@ -167,82 +170,177 @@ main()
           0.01);
   }
 
-  std::printf("Oblique impact of two grains in 3D, with rotation\n");
-  for (const auto &[friction, restitution] : {std::pair<double, double>{0., 1.}, {0.5, 0.9}})
+  // Newton's third law through the solver's contact code. The DEM computes a pair that
+  // crosses a rank boundary twice, on each rank with its own grain as i and its own
+  // tangential history, so the two grains' forces and torques come from two calls of
+  // contact_force(): (i, j) and (j, i). Here two unequal grains of two materials meet
+  // obliquely with spin, sliding and rolling friction; every step evaluates both calls,
+  // with the inputs the DEM loop builds (dem_solver.cc: arms r - overlap/2, relative
+  // velocity of the surfaces, MaterialPair::make in table order). Checked at every step:
+  // F_ji = -F_ij and the torque on j from (j, i) = torque_on_j of (i, j), bit for bit (every
+  // operation is odd in the swapped inputs); the torques balance about the contact point
+  // (x_i + arm_i n = x_j - arm_j n) to round-off; and, integrated by velocity Verlet with
+  // these forces, linear and angular momentum (about the origin) stay constant to round-off.
+  std::printf("Oblique impact of two unequal grains in 3D: the pair (i, j) against (j, i)\n");
+  const Material stiff{2e7, 0.25, 2000};
+  for (const auto &[law, friction, restitution, rolling] :
+       {std::tuple<const char *, double, double, double>{"linear", 0., 1., 0.},
+        {"linear", 0.5, 0.9, 0.01},
+        {"hertz", 0.3, 0.7, 0.05}})
     {
-      const MaterialPair p = MaterialPair::make(soft, soft, restitution, friction, 0., 1.5);
-      const double       R = 1e-3, m = sphere_mass(soft, R), I = 0.4 * m * R * R;
-      Vector3            x[2] = {Vector3({0., 0., 0.}), Vector3({2.2e-3, 1.0e-3, 0.})};
-      Vector3            v[2] = {Vector3({1., 0., 0.}), Vector3({-0.5, 0., 0.2})};
-      Vector3            w[2];
-      Vector3            history, force[2], torque[2];
-      const double       dt     = LinearSpringDashpot::contact_time(p, 0.5 * R, 0.5 * m, 1.) / 2000;
-      const auto         energy = [&] {
-        return 0.5 * m * (v[0] * v[0] + v[1] * v[1]) + 0.5 * I * (w[0] * w[0] + w[1] * w[1]);
+      const bool         hertz = std::string(law) == "hertz";
+      const MaterialPair p_ij =
+        MaterialPair::make(soft, stiff, restitution, friction, rolling, 1.5);
+      const MaterialPair p_ji =
+        MaterialPair::make(stiff, soft, restitution, friction, rolling, 1.5);
+      const double R[2] = {1e-3, 1.5e-3};
+      const double m[2] = {sphere_mass(soft, R[0]), sphere_mass(stiff, R[1])};
+      const double I[2] = {0.4 * m[0] * R[0] * R[0], 0.4 * m[1] * R[1] * R[1]};
+      Vector3      x[2] = {Vector3({0., 0., 0.}), Vector3({2.7e-3, 1.1e-3, 0.4e-3})};
+      Vector3      v[2] = {Vector3({1., 0., 0.}), Vector3({-0.5, 0., 0.2})};
+      Vector3      w[2] = {Vector3({0., 30., -50.}), Vector3({80., 0., 20.})};
+      Vector3      history_ij, history_ji, force[2], torque[2];
+      const double r_eff = R[0] * R[1] / (R[0] + R[1]), m_eff = m[0] * m[1] / (m[0] + m[1]);
+      const double dt        = LinearSpringDashpot::contact_time(p_ij, r_eff, m_eff, 1.) / 2000;
+      double       third_law = 0, torque_pair = 0, torque_balance = 0, force_scale = 0;
+      unsigned int n_contact_steps = 0;
+      const auto   call =
+        [&](const MaterialPair &p, const unsigned int a, const unsigned int b, Vector3 &history) {
+          const Vector3 d        = x[b] - x[a];
+          const double  distance = d.norm();
+          const double  overlap  = R[a] + R[b] - distance;
+          const Vector3 n        = d / distance;
+          const double  arm_a = R[a] - 0.5 * overlap, arm_b = R[b] - 0.5 * overlap;
+          const Vector3 u  = v[a] - v[b] + dealii::cross_product_3d(arm_a * w[a] + arm_b * w[b], n);
+          const double  re = R[a] * R[b] / (R[a] + R[b]), me = m[a] * m[b] / (m[a] + m[b]);
+          return hertz ? contact_force<HertzMindlin>(p,
+                                                     re,
+                                                     me,
+                                                     n,
+                                                     overlap,
+                                                     u,
+                                                     w[a] - w[b],
+                                                     history,
+                                                     dt,
+                                                     arm_a,
+                                                     arm_b) :
+                         contact_force<LinearSpringDashpot>(p,
+                                                            re,
+                                                            me,
+                                                            n,
+                                                            overlap,
+                                                            u,
+                                                            w[a] - w[b],
+                                                            history,
+                                                            dt,
+                                                            arm_a,
+                                                            arm_b);
+        };
+      const auto momenta = [&] {
+        Vector3 linear, angular;
+        for (unsigned int k = 0; k < 2; ++k)
+          {
+            linear += m[k] * v[k];
+            angular += m[k] * dealii::cross_product_3d(x[k], v[k]) + I[k] * w[k];
+          }
+        return std::make_pair(linear, angular);
       };
-      const Vector3 momentum_before = m * (v[0] + v[1]);
-      const double  energy_before   = energy();
-      const auto    forces          = [&] {
+      const auto forces = [&] {
         force[0] = force[1] = torque[0] = torque[1] = Vector3();
         const Vector3 d                             = x[1] - x[0];
-        const double  overlap                       = 2 * R - d.norm();
+        const double  overlap                       = R[0] + R[1] - d.norm();
         if (overlap <= 0)
           {
-            history = Vector3();
+            history_ij = history_ji = Vector3();
             return;
           }
-        const Vector3      n   = d / d.norm();
-        const double       arm = R - 0.5 * overlap;
-        const Vector3      u   = v[0] - v[1] + dealii::cross_product_3d(arm * (w[0] + w[1]), n);
-        const ContactForce f   = contact_force<LinearSpringDashpot>(p,
-                                                                  0.5 * R,
-                                                                  0.5 * m,
-                                                                  n,
-                                                                  overlap,
-                                                                  u,
-                                                                  w[0] - w[1],
-                                                                  history,
-                                                                  dt,
-                                                                  arm,
-                                                                  arm);
-        force[0]               = f.force_on_i;
-        force[1]               = -f.force_on_i;
-        torque[0]              = f.torque_on_i;
-        torque[1]              = f.torque_on_j;
+        ++n_contact_steps;
+        const ContactForce f_ij = call(p_ij, 0, 1, history_ij);
+        const ContactForce f_ji = call(p_ji, 1, 0, history_ji);
+        force[0]                = f_ij.force_on_i;
+        torque[0]               = f_ij.torque_on_i;
+        force[1]                = f_ji.force_on_i;
+        torque[1]               = f_ji.torque_on_i;
+        third_law               = std::max(third_law, (f_ij.force_on_i + f_ji.force_on_i).norm());
+        torque_pair             = std::max(torque_pair,
+                               (f_ij.torque_on_j - f_ji.torque_on_i).norm() +
+                                 (f_ji.torque_on_j - f_ij.torque_on_i).norm());
+        force_scale             = std::max(force_scale, f_ij.force_on_i.norm());
+        const Vector3 n         = d / d.norm();
+        const Vector3 c         = x[0] + (R[0] - 0.5 * overlap) * n; // = x[1] - arm_j n
+        const Vector3 total     = dealii::cross_product_3d(x[0] - c, force[0]) +
+                              dealii::cross_product_3d(x[1] - c, force[1]) + torque[0] + torque[1];
+        torque_balance = std::max(torque_balance, total.norm() / (R[1] * f_ij.force_on_i.norm()));
       };
+      const auto energy = [&] {
+        return 0.5 *
+               (m[0] * v[0] * v[0] + m[1] * v[1] * v[1] + I[0] * w[0] * w[0] + I[1] * w[1] * w[1]);
+      };
+      const auto [linear_before, angular_before] = momenta();
+      const double energy_before                 = energy();
       forces();
       for (unsigned int step = 0; step < 20000; ++step)
         {
           for (unsigned int k = 0; k < 2; ++k)
             {
-              v[k] += (0.5 * dt / m) * force[k];
-              w[k] += (0.5 * dt / I) * torque[k];
+              v[k] += (0.5 * dt / m[k]) * force[k];
+              w[k] += (0.5 * dt / I[k]) * torque[k];
               x[k] += dt * v[k];
             }
           forces();
           for (unsigned int k = 0; k < 2; ++k)
             {
-              v[k] += (0.5 * dt / m) * force[k];
-              w[k] += (0.5 * dt / I) * torque[k];
+              v[k] += (0.5 * dt / m[k]) * force[k];
+              w[k] += (0.5 * dt / I[k]) * torque[k];
             }
         }
-      const Vector3 momentum_after = m * (v[0] + v[1]);
-      std::printf(" friction %.1f, restitution %.1f: spin after %.3e rad/s\n",
+      const auto [linear_after, angular_after] = momenta();
+      std::printf(" %s law, friction %.1f, restitution %.1f, rolling friction %.2f: "
+                  "%u steps in contact\n",
+                  law,
                   friction,
                   restitution,
-                  w[0].norm());
-      const double change = (momentum_after - momentum_before).norm() / momentum_before.norm();
-      std::printf("  %-34s %.1e %s\n",
-                  "momentum change (relative)",
-                  change,
-                  change < 1e-14 ? "ok" : "FAILED");
-      n_failed += change < 1e-14 ? 0 : 1;
+                  rolling,
+                  n_contact_steps);
+      const auto exact = [&](const char *what, const double value) {
+        std::printf("  %-44s %.1e %s\n", what, value, value == 0 ? "ok" : "FAILED");
+        n_failed += value == 0 ? 0 : 1;
+      };
+      const auto small = [&](const char *what, const double value, const double bound) {
+        std::printf("  %-44s %s (allowed %.0e) %s\n",
+                    what,
+                    value <= bound ? "below" : "ABOVE",
+                    bound,
+                    value <= bound ? "ok" : "FAILED");
+        n_failed += value <= bound ? 0 : 1;
+      };
+      if (n_contact_steps == 0 || force_scale == 0)
+        {
+          std::printf("  the grains did not touch FAILED\n");
+          ++n_failed;
+        }
+      exact("max |F_ij + F_ji| (N)", third_law);
+      exact("max |torque_j of (i,j) - torque_i of (j,i)|", torque_pair);
+      // Measured: torque balance 8e-16 (relative to R_j |F|), momentum changes 8e-15 and
+      // 1.2e-12 after the 20000 steps (the round-off of the position updates); a torque of
+      // the wrong sign or arm changes the angular momentum by O(1).
+      small("torque balance about the contact point", torque_balance, 1e-14);
+      small("linear momentum change (relative)",
+            (linear_after - linear_before).norm() / linear_before.norm(),
+            5e-14);
+      small("angular momentum change (relative)",
+            (angular_after - angular_before).norm() / angular_before.norm(),
+            1e-11);
+      // The oblique impact's outcome, as a regression of the contact code.
+      std::printf("  velocity of i after   %.10e %.10e %.10e\n", v[0][0], v[0][1], v[0][2]);
+      std::printf("  spin of j after       %.10e %.10e %.10e\n", w[1][0], w[1][1], w[1][2]);
+      std::printf("  kinetic energy after  %.10e J\n", energy());
       if (friction == 0 && restitution == 1)
         check("kinetic energy after / before", energy() / energy_before, 1., 1e-6);
       else
         {
           const bool lost = energy() < energy_before;
-          std::printf("  %-34s %s\n", "energy decreases", lost ? "ok" : "FAILED");
+          std::printf("  %-44s %s\n", "energy decreases", lost ? "ok" : "FAILED");
           n_failed += lost ? 0 : 1;
         }
     }
