@@ -7,6 +7,14 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 find_program(MPIEXEC_EXECUTABLE mpirun REQUIRED)
 
 set(VOFDEM_TEST_DRIVER ${CMAKE_CURRENT_SOURCE_DIR}/scripts/vofdem_test.py)
+
+# Default numdiff tolerances. `-2` is numdiff's strict mode: a number must be within both
+# the relative and the absolute tolerance (without it, within either, so that an absolute
+# floor of 1e-12 leaves every quantity below it unchecked, its sign included). With a
+# relative tolerance and strict mode an exact zero must stay zero. Unit tests and scenes on
+# one rank repeat their numbers to the last printed digit (doc/testing.md).
+set(VOFDEM_UNIT_TOLERANCES "-2 -r 1e-12 -a 1e-6")
+set(VOFDEM_SCENE_TOLERANCES "-2 -r 1e-12 -a 1e-6")
 set(VOFDEM_SOURCE_DIR ${CMAKE_SOURCE_DIR})
 
 # Configure every .prm.in so that tests can `include` the shipped scenes by absolute path.
@@ -41,7 +49,7 @@ endfunction()
 function(vofdem_unit_test NAME)
   cmake_parse_arguments(T "" "RANKS;TOLERANCES;LABEL" "" ${ARGN})
   _vofdem_default(T_RANKS 1)
-  _vofdem_default(T_TOLERANCES "-r 1e-10 -a 1e-14")
+  _vofdem_default(T_TOLERANCES ${VOFDEM_UNIT_TOLERANCES})
   _vofdem_default(T_LABEL quick)
   if(NOT TARGET unit_${NAME})
     add_executable(unit_${NAME} ${CMAKE_CURRENT_SOURCE_DIR}/unit/${NAME}.cc)
@@ -71,10 +79,10 @@ endfunction()
 
 # A scene test: run PRM on RANKS ranks, compare statistics.csv (less IGNORE columns) with OUTPUT.
 function(vofdem_scene_test NAME)
-  cmake_parse_arguments(T "" "PRM;RANKS;OUTPUT;IGNORE;TOLERANCES;LABEL;EVERY" "" ${ARGN})
+  cmake_parse_arguments(T "" "PRM;RANKS;OUTPUT;IGNORE;TOLERANCES;COLUMN_TOLERANCES;LABEL;EVERY" "" ${ARGN})
   _vofdem_default(T_EVERY 1)
   _vofdem_default(T_RANKS 1)
-  _vofdem_default(T_TOLERANCES "-r 1e-8 -a 1e-12")
+  _vofdem_default(T_TOLERANCES ${VOFDEM_SCENE_TOLERANCES})
   _vofdem_default(T_LABEL quick)
   _vofdem_default(T_IGNORE wall_time)
   _vofdem_prm(_prm ${T_PRM})
@@ -82,21 +90,23 @@ function(vofdem_scene_test NAME)
     COMMAND ${Python3_EXECUTABLE} ${VOFDEM_TEST_DRIVER} run --vofdem $<TARGET_FILE:vofdem>
       --prm ${_prm} --workdir ${CMAKE_CURRENT_BINARY_DIR}/work/${NAME} --ranks ${T_RANKS}
       --expected ${CMAKE_CURRENT_SOURCE_DIR}/${T_OUTPUT} --ignore ${T_IGNORE}
-      --tolerances "${T_TOLERANCES}" --every ${T_EVERY})
+      --tolerances "${T_TOLERANCES}" "--column-tolerances=${T_COLUMN_TOLERANCES}"
+      --every ${T_EVERY})
   _vofdem_labels(${NAME} ${T_RANKS} ${T_LABEL})
 endfunction()
 
 # The same scene on RANKS_A and RANKS_B ranks must agree within TOLERANCES.
 function(vofdem_compare_test NAME)
-  cmake_parse_arguments(T "" "PRM;RANKS_A;RANKS_B;IGNORE;TOLERANCES;LABEL" "" ${ARGN})
-  _vofdem_default(T_TOLERANCES "-r 1e-8 -a 1e-12")
+  cmake_parse_arguments(T "" "PRM;RANKS_A;RANKS_B;IGNORE;TOLERANCES;COLUMN_TOLERANCES;LABEL" "" ${ARGN})
+  _vofdem_default(T_TOLERANCES ${VOFDEM_SCENE_TOLERANCES})
   _vofdem_default(T_LABEL quick)
   _vofdem_default(T_IGNORE wall_time)
   _vofdem_prm(_prm ${T_PRM})
   add_test(NAME ${NAME}
     COMMAND ${Python3_EXECUTABLE} ${VOFDEM_TEST_DRIVER} compare --vofdem $<TARGET_FILE:vofdem>
       --prm ${_prm} --workdir ${CMAKE_CURRENT_BINARY_DIR}/work/${NAME}
-      --ranks ${T_RANKS_A} --ranks-b ${T_RANKS_B} --ignore ${T_IGNORE} --tolerances "${T_TOLERANCES}")
+      --ranks ${T_RANKS_A} --ranks-b ${T_RANKS_B} --ignore ${T_IGNORE} --tolerances "${T_TOLERANCES}"
+      "--column-tolerances=${T_COLUMN_TOLERANCES}")
   _vofdem_labels(${NAME} ${T_RANKS_B} ${T_LABEL})
 endfunction()
 
@@ -156,16 +166,26 @@ function(vofdem_convergence_test NAME)
 endfunction()
 
 # Runs a scene and checks columns of its last row against reference values
-# (CHECKS "column=value:relative_tolerance,...").
+# (CHECKS "column=value:relative_tolerance,..."). With EXPECTED the same run is also a
+# regression: its table (less IGNORE, every EVERY-th step) against that file, within
+# TOLERANCES (strict by default, as vofdem_scene_test) and COLUMN_TOLERANCES.
 function(vofdem_reference_test NAME)
-  cmake_parse_arguments(T "" "PRM;RANKS;CHECKS;LABEL" "" ${ARGN})
+  cmake_parse_arguments(T "" "PRM;RANKS;CHECKS;LABEL;EXPECTED;TOLERANCES;COLUMN_TOLERANCES;IGNORE;EVERY" "" ${ARGN})
   _vofdem_default(T_RANKS 1)
   _vofdem_default(T_LABEL quick)
+  _vofdem_default(T_EVERY 1)
+  _vofdem_default(T_IGNORE wall_time)
+  _vofdem_default(T_TOLERANCES ${VOFDEM_SCENE_TOLERANCES})
   _vofdem_prm(_prm ${T_PRM})
+  set(_expected)
+  if(T_EXPECTED)
+    set(_expected --expected ${CMAKE_CURRENT_SOURCE_DIR}/${T_EXPECTED} --every ${T_EVERY}
+      --ignore ${T_IGNORE} --tolerances "${T_TOLERANCES}" "--column-tolerances=${T_COLUMN_TOLERANCES}")
+  endif()
   add_test(NAME ${NAME}
     COMMAND ${Python3_EXECUTABLE} ${VOFDEM_TEST_DRIVER} reference --vofdem $<TARGET_FILE:vofdem>
       --prm ${_prm} --workdir ${CMAKE_CURRENT_BINARY_DIR}/work/${NAME} --ranks ${T_RANKS}
-      --checks "${T_CHECKS}")
+      --checks "${T_CHECKS}" ${_expected})
   _vofdem_labels(${NAME} ${T_RANKS} ${T_LABEL})
 endfunction()
 

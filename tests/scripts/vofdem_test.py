@@ -3,17 +3,23 @@
 
 Modes:
   run      run a scene, reduce statistics.csv to a table and compare it with an
-           expected .output file by numdiff (tolerances given by the test)
+           expected .output file by numdiff (tolerances given by the test; by default
+           strict, -2: every number within 1e-12 relative and 1e-6 absolute, so that a
+           zero stays zero and no sign flips; --column-tolerances for single columns)
   compare  run a scene on two rank counts and compare the two tables by numdiff
   restart  run a scene unbroken and in two parts (the second resumes from the
-           checkpoint of the first) on the same ranks; the tables must be identical
+           checkpoint of the first) on the same ranks; the tables must be identical as
+           text (15 digits) and the newest checkpoints of both runs the same bytes
   error    run a scene that must fail: check the exit code and that stderr
            contains each expected text
   reference  run a scene and check columns of its last row against reference values:
            --checks "column=value:relative_tolerance,..." (last row), or "column<=bound",
            "column>=bound", "|column|<=bound" (every row), "column@t1:t2<=bound" (every
            row with t1 <= time <= t2), "min(column)@t1:t2<=bound" and
-           "max(column)@t1:t2>=bound" (some row of the window)
+           "max(column)@t1:t2>=bound" (some row of the window); "max(column)=value:tol",
+           "min(column)=value:tol" (over every row) and "duration(column)=value:tol" (time
+           from the first to the last row where the column is > 0, plus a step); with
+           --expected also the whole table against an expected file, as in `run`
   convergence  run a scene at several `Initial global refinement` levels, print the
            errors and observed orders, and check the orders of the two finest levels:
            `column=order` within --order-tolerance, `column>=order` at least that
@@ -69,11 +75,35 @@ def reduce_statistics(csv_file, ignore, out_file, every=1):
             f.write(" ".join(row[i] for i in keep) + "\n")
 
 
-def numdiff(expected, actual, tolerances):
-    cmd = ["numdiff", "-q"] + tolerances.split() + [expected, actual]
+def column_options(table, column_tolerances):
+    """numdiff options for single columns: "name:-r X -a Y,name2:-a Z" becomes
+    "-r X:k -a Y:k -a Z:l" with k, l the fields of those columns in the table's header."""
+    if not column_tolerances:
+        return []
+    with open(table) as f:
+        header = f.readline().split()
+    options = []
+    for item in column_tolerances.split(","):
+        name, opts = item.split(":", 1)
+        name = name.strip()
+        if name not in header:
+            sys.exit("--column-tolerances: no column '%s' in %s" % (name, table))
+        field = header.index(name) + 1
+        words = opts.split()
+        for flag, value in zip(words[0::2], words[1::2]):
+            options += [flag, "%s:%d" % (value, field)]
+    return options
+
+
+def numdiff(expected, actual, tolerances, column_tolerances=""):
+    """Field by field within `tolerances`; numdiff's -2 (--strict) makes both the relative
+    and the absolute tolerance apply (without it either one suffices)."""
+    options = tolerances.split() + column_options(expected, column_tolerances)
+    cmd = ["numdiff", "-q"] + options + [expected, actual]
     proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     if proc.returncode != 0:
-        full = subprocess.run(["numdiff"] + tolerances.split() + [expected, actual],
+        print("numdiff " + " ".join(options))
+        full = subprocess.run(["numdiff"] + options + [expected, actual],
                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         print(full.stdout[-6000:])
     return proc.returncode == 0
@@ -104,7 +134,9 @@ def main():
     p.add_argument("--ranks-b", type=int, default=2)
     p.add_argument("--expected")
     p.add_argument("--ignore", default="wall_time")
-    p.add_argument("--tolerances", default="-r 1e-8 -a 1e-12")
+    p.add_argument("--tolerances", default="-2 -r 1e-12 -a 1e-6")
+    p.add_argument("--column-tolerances", default="",
+                   help="tolerances of single columns: 'name:-r X -a Y,name2:...'")
     p.add_argument("--split-step", type=int, default=0)
     p.add_argument("--restart-tolerances", default="",
                    help="restart: numdiff tolerances to accept instead of bit-identical rows")
@@ -137,7 +169,8 @@ def main():
             shutil.copy(table, args.expected)
             print("wrote", args.expected)
             return
-        sys.exit(0 if numdiff(args.expected, table, args.tolerances) else 1)
+        sys.exit(0 if numdiff(args.expected, table, args.tolerances,
+                              args.column_tolerances) else 1)
 
     if args.mode == "compare":
         tables = []
@@ -148,7 +181,8 @@ def main():
             table = os.path.join(w, "statistics_%s.txt" % tag)
             reduce_statistics(os.path.join(w, "output_%s" % tag, "statistics.csv"), ignore, table)
             tables.append(table)
-        sys.exit(0 if numdiff(tables[0], tables[1], args.tolerances) else 1)
+        sys.exit(0 if numdiff(tables[0], tables[1], args.tolerances,
+                              args.column_tolerances) else 1)
 
     if args.mode == "restart":
         full = os.path.join(w, "full.prm")
@@ -179,7 +213,42 @@ def main():
                 return
             numdiff(tables[0], tables[1], "-r 0 -a 0")
             sys.exit("restarted run differs from the unbroken run")
-        print("restart after step %d: %d rows identical" % (args.split_step, ta.count("\n") - 1))
+        # statistics.csv prints 15 significant digits, so equal tables can hide a difference
+        # in the last two bits of a double. The newest checkpoint of each run (the same step
+        # in both) holds the whole state in binary: it must be the same bytes.
+        pointers = []
+        for name in ("full", "split"):
+            with open(os.path.join(w, name, "checkpoint.last")) as f:
+                pointers.append(f.read())
+        # (slot, step): the slots alternate, so they may differ; the step must not
+        if pointers[0].split()[1] != pointers[1].split()[1]:
+            sys.exit("the runs' newest checkpoints differ: %r against %r" % tuple(pointers))
+        folders = [os.path.join(w, name, "checkpoint-" + pointer.split()[0])
+                   for name, pointer in zip(("full", "split"), pointers)]
+        files = sorted(os.listdir(folders[0]))
+        if files != sorted(os.listdir(folders[1])):
+            sys.exit("the checkpoints of step %s hold different files" % pointers[0].split()[1])
+        # The metadata also lists the output files written so far; the first part writes
+        # one more at its last step when the scene has field output, so that file may
+        # differ then (and only then); the triangulation files with the fields, grains and
+        # histories may not.
+        extra_outputs = sorted(os.listdir(os.path.join(w, "full"))) != \
+            sorted(os.listdir(os.path.join(w, "split")))
+        same = 0
+        for name in files:
+            with open(os.path.join(folders[0], name), "rb") as a, \
+                    open(os.path.join(folders[1], name), "rb") as b:
+                if a.read() != b.read():
+                    if name == "metadata" and extra_outputs:
+                        print("note: the checkpoints' metadata differ (the split run wrote an "
+                              "output at its split step); not compared")
+                        continue
+                    sys.exit("restarted run differs from the unbroken run: %s of the checkpoint "
+                             "of step %s is not the same bytes" % (name, pointers[0].split()[1]))
+                same += 1
+        print("restart after step %d: %d rows identical, and %d of the %d files of the "
+              "checkpoint of step %s the same bytes" % (args.split_step, ta.count("\n") - 1, same,
+                                                        len(files), pointers[0].split()[1]))
         return
 
     if args.mode == "reference":
@@ -232,12 +301,37 @@ def main():
                 continue
             name, rest = item.split("=")
             value, tolerance = (float(x) for x in rest.split(":"))
-            got = float(last[name])
-            error = abs(got / value - 1)
+            if name.startswith("max(") or name.startswith("min("):
+                # the largest (smallest) value over every row
+                pick = max if name.startswith("max(") else min
+                got = pick(float(r[name[4:-1]]) for r in rows)
+            elif name.startswith("duration("):
+                # from the first to the last row where the column is > 0, plus one step:
+                # how long a contact (`contacts`) lasted, to within a time step
+                column = name[len("duration("):-1]
+                on = [r for r in rows if float(r[column]) > 0]
+                got = float(on[-1]["time"]) - float(on[0]["time"]) + float(on[0]["dt"]) \
+                    if on else 0.
+            else:
+                got = float(last[name])
+            error = abs(got / value - 1) if value != 0 else abs(got)
             good = error <= tolerance
             print("%-22s %.12g  reference %.12g  relative error %.2e (allowed %.1e) %s" % (
                 name, got, value, error, tolerance, "ok" if good else "FAILED"))
             ok = ok and good
+        if args.expected:
+            # the same run as a regression: its table against the expected file
+            table = os.path.join(w, "statistics.txt")
+            reduce_statistics(os.path.join(w, "output", "statistics.csv"), ignore, table,
+                              args.every)
+            if os.environ.get("VOFDEM_UPDATE_EXPECTED"):
+                shutil.copy(table, args.expected)
+                print("wrote", args.expected)
+            else:
+                same = numdiff(args.expected, table, args.tolerances, args.column_tolerances)
+                print("table against %s (%s): %s" % (os.path.basename(args.expected),
+                                                      args.tolerances, "ok" if same else "FAILED"))
+                ok = ok and same
         sys.exit(0 if ok else 1)
 
     if args.mode == "convergence":
