@@ -17,10 +17,12 @@ vofdem_unit_test(drag_laws TOLERANCES "-r 1e-6 -a 1e-12")
 # boundary, so `cells` and `dofs` may differ by a few between 1 and 2 ranks and are
 # left out of that comparison (no_coarsening_np1_np2 compares every column).
 vofdem_scene_test(scenes/default PRM scenes/default.prm OUTPUT scenes/default.output)
+# 1 and 2 ranks: every column the same to the printed digits but `scalar_field_error`, the
+# round-off of the integral of 1 (2.2e-16, measured 7.4e-3 apart: the sums' order differs).
 vofdem_compare_test(scenes/default_np1_np2 PRM scenes/default.prm RANKS_A 1 RANKS_B 2
-  IGNORE "wall_time,cells,dofs" TOLERANCES "-r 1e-8 -a 1e-12")
-vofdem_compare_test(scenes/no_coarsening_np1_np2 PRM scenes/no_coarsening.prm RANKS_A 1 RANKS_B 2
-  TOLERANCES "-r 1e-8 -a 1e-12")
+  IGNORE "wall_time,cells,dofs" COLUMN_TOLERANCES "scalar_field_error:-r 0.05")
+# Measured: the same text on 1 and 2 ranks (default strict tolerances).
+vofdem_compare_test(scenes/no_coarsening_np1_np2 PRM scenes/no_coarsening.prm RANKS_A 1 RANKS_B 2)
 vofdem_restart_test(scenes/restart_np1 PRM scenes/default.prm RANKS 1 SPLIT_STEP 37)
 vofdem_restart_test(scenes/restart_np2 PRM scenes/default.prm RANKS 2 SPLIT_STEP 23)
 vofdem_scene_test(scenes/outflow PRM scenes/outflow.prm OUTPUT scenes/outflow.output)
@@ -36,18 +38,26 @@ vofdem_scene_test(scenes/gmsh PRM scenes/gmsh.prm OUTPUT scenes/gmsh.output)
 
 # --- bad input ----------------------------------------------------------------------
 include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)
+# Exit code 1 exactly (an input error, source/main.cc): `!` would also accept a crash, an
+# abort or a signal that printed the message first.
 add_test(NAME bad_input/missing_scene_file
-  COMMAND sh -c "! $<TARGET_FILE:vofdem> no-such-scene.prm 2> err.txt && grep -q \"Cannot open the scene file 'no-such-scene.prm'\" err.txt")
+  COMMAND sh -c "$<TARGET_FILE:vofdem> no-such-scene.prm 2> err.txt; status=$?; cat err.txt; \
+[ $status -eq 1 ] || { echo \"exit code $status, expected 1\"; exit 1; }; \
+grep -q \"Cannot open the scene file 'no-such-scene.prm'\" err.txt")
 set_tests_properties(bad_input/missing_scene_file PROPERTIES LABELS quick)
 
 # --- parameters and documentation ----------------------------------------------------
 # doc/parameters.prm must be what `vofdem --print-parameters` prints
 # (scripts/update-parameter-doc.sh rewrites it).
+# No pipelines: without `pipefail` a pipe's status is its last command's, and vofdem's own
+# exit status (a crash after printing) would be lost. The output goes to a file first.
 add_test(NAME doc/parameters_up_to_date
-  COMMAND sh -c "$<TARGET_FILE:vofdem> --print-parameters | diff -u ${CMAKE_SOURCE_DIR}/doc/parameters.prm -")
+  COMMAND sh -c "$<TARGET_FILE:vofdem> --print-parameters > printed-parameters.prm && \
+diff -u ${CMAKE_SOURCE_DIR}/doc/parameters.prm printed-parameters.prm")
 set_tests_properties(doc/parameters_up_to_date PROPERTIES LABELS quick)
 add_test(NAME doc/print_parameters_of_scene
-  COMMAND sh -c "$<TARGET_FILE:vofdem> --print-parameters ${CMAKE_SOURCE_DIR}/prm/default.prm | grep -q 'set Directory *= output/default'")
+  COMMAND sh -c "$<TARGET_FILE:vofdem> --print-parameters ${CMAKE_SOURCE_DIR}/prm/default.prm > printed-scene.prm && \
+grep -q 'set Directory *= output/default' printed-scene.prm")
 set_tests_properties(doc/print_parameters_of_scene PROPERTIES LABELS quick)
 
 # --- formatting ----------------------------------------------------------------------
@@ -89,6 +99,21 @@ vofdem_scene_test(dem/pour_np2 PRM scenes/dem_pour.prm RANKS 2 OUTPUT scenes/dem
   IGNORE "wall_time" EVERY 400)
 vofdem_scene_test(scenes/dem_rolling PRM scenes/dem_rolling.prm OUTPUT scenes/dem_rolling.output
   EVERY 2000)
+# Chung & Ooi (2011) impact tests 1-3 through vofdem's DEM loop (neighbour lists, the pair and
+# wall contacts, velocity Verlet), Hertz-Mindlin, each with the physics (Chung & Ooi's values,
+# within 1e-3: their 4 digits and, for the contact time, a resolution of one step) and the
+# whole table as a regression (every 100th step, strict). Measured: test 1 overlap 274.113e-6 m,
+# contact 40.32e-6 s, energy kept to 1.7e-9; test 2 49.7187e-6 m, 731.6e-6 s, rebound 0.2 to
+# 9e-10; test 3 rebound 1.55968 m/s (e v = 1.56).
+vofdem_reference_test(dem/chung_ooi_1 PRM scenes/dem_chung_ooi_1.prm
+  CHECKS "max(max_overlap)=274.1e-6:1e-3,duration(contacts)=40.34e-6:1e-3,particle_kinetic_energy=1.17286125734019:1e-8,contacts=0:0"
+  EXPECTED scenes/dem_chung_ooi_1.output EVERY 100)
+vofdem_reference_test(dem/chung_ooi_2 PRM scenes/dem_chung_ooi_2.prm
+  CHECKS "max(max_overlap)=49.72e-6:1e-3,duration(contacts)=731.6e-6:1e-3,mean_particle_velocity_z=0.2:1e-8,contacts=0:0"
+  EXPECTED scenes/dem_chung_ooi_2.output EVERY 100)
+vofdem_reference_test(dem/chung_ooi_3 PRM scenes/dem_chung_ooi_3.prm
+  CHECKS "mean_particle_velocity_z=1.56:1e-3,contacts=0:0"
+  EXPECTED scenes/dem_chung_ooi_3.output EVERY 100)
 
 # --- fluid ---------------------------------------------------------------------------
 # Manufactured solutions (tests/scripts/mms_forcing.py): observed orders of the two finest
@@ -103,28 +128,37 @@ vofdem_convergence_test(fluid/mms_2d_q2q2 PRM scenes/mms_2d_q2q2.prm LEVELS "3 4
   ORDERS "velocity_error_l2=3,velocity_error_h1=2,pressure_error_l2=2")
 vofdem_convergence_test(fluid/mms_3d_taylor_hood PRM scenes/mms_3d.prm LEVELS "1 2 3"
   ORDERS "velocity_error_l2=3,velocity_error_h1=2,pressure_error_l2>=2")
-# Poiseuille flow, velocity- and pressure-driven: exact in the Q2 space (errors ~1e-16;
-# velocity_error_h1 ~1e-8 is the finite-difference gradient of the parsed exact solution).
-vofdem_scene_test(fluid/poiseuille PRM scenes/poiseuille.prm OUTPUT scenes/poiseuille.output
-  TOLERANCES "-r 1e-9 -a 1e-7")
-vofdem_scene_test(fluid/poiseuille_pressure PRM scenes/poiseuille_pressure.prm
-  OUTPUT scenes/poiseuille_pressure.output TOLERANCES "-r 1e-9 -a 1e-7")
-# Two still layers (density ratio 833) with the interface on cell faces stay at rest:
-# every max_velocity in the expected file is < 1e-10 and the absolute tolerance is 1e-8.
-vofdem_scene_test(fluid/two_layers PRM scenes/two_layers.prm OUTPUT scenes/two_layers.output
-  TOLERANCES "-r 1e30 -a 1e-8" IGNORE "wall_time,fluid_residual")
+# Poiseuille flow, velocity- and pressure-driven: exact in the Q2 space, so the errors are
+# those of the solvers (measured: velocity L2 2.5e-12 with the direct solver's Newton
+# tolerance, 1.5e-13 with GMRES at 1e-12; velocity_error_h1 1.2e-8 is the finite-difference
+# gradient of the parsed exact solution): bounds on them and on p*, Q, plus the whole table as
+# a regression (default strict tolerances: 1 rank repeats every digit).
+set(_poiseuille_exact "velocity_error_l2@1:1<=1e-11,pressure_error_l2@1:1<=1e-10,pressure_difference=0.8:1e-10,flow_rate_inflow=-0.666666666666667:1e-12,flow_rate_outflow=0.666666666666667:1e-12")
+vofdem_reference_test(fluid/poiseuille PRM scenes/poiseuille.prm CHECKS "${_poiseuille_exact}"
+  EXPECTED scenes/poiseuille.output)
+vofdem_reference_test(fluid/poiseuille_pressure PRM scenes/poiseuille_pressure.prm
+  CHECKS "${_poiseuille_exact}" EXPECTED scenes/poiseuille_pressure.output)
+# Two still layers (density ratio 833) with the interface on cell faces stay at rest: the
+# spurious velocity below 1e-11 m/s on every row (measured 5.1e-12), and the table as a
+# regression (strict: newton_iterations and the round-off velocities included).
+vofdem_reference_test(fluid/two_layers PRM scenes/two_layers.prm CHECKS "max_velocity<=1e-11"
+  EXPECTED scenes/two_layers.output IGNORE "wall_time,fluid_residual")
 # A smooth stratification: spurious currents vanish at least at the pressure order (2);
 # observed 2.8 (the L2-type velocity error gains an order over the pressure error).
 vofdem_convergence_test(fluid/stratification PRM scenes/stratification.prm LEVELS "0 1 2 3"
   ORDERS "max_velocity>=2")
 # A short transient (Re = 100 start-up, CFL-adaptive BDF2, Kelly refinement) on 1 and 2
-# ranks. Direct solver: the runs agree to round-off; checked at 1e-10 (10 x the Newton
-# tolerance). Q1/Q1 with GMRES-ILU (relative tolerance 1e-10): checked at 1e-8.
+# ranks (strict: both tolerances hold for every number). Direct solver: measured at most
+# 1.6e-11 relative apart, but 3.4e-10 in force_y and lift_coefficient (values of 4e-6 and
+# 7e-5, 1.2e-15 absolute): 1e-10 relative and 1e-11 absolute, and 5e-9 relative in those two.
+# Q1/Q1 with GMRES-ILU (relative tolerance 1e-10): measured 7.7e-11 relative at most
+# (pressure_2), checked at 1e-9 and 1e-10 absolute.
 vofdem_compare_test(fluid/transient_np1_np2 PRM scenes/fluid_transient.prm RANKS_A 1 RANKS_B 2
-  IGNORE "wall_time,fluid_residual" TOLERANCES "-r 1e-10 -a 1e-10")
+  IGNORE "wall_time,fluid_residual" TOLERANCES "-2 -r 1e-10 -a 1e-11"
+  COLUMN_TOLERANCES "force_y:-r 5e-9,lift_coefficient:-r 5e-9")
 vofdem_compare_test(fluid/transient_q1_gmres_np1_np2 PRM scenes/fluid_transient_q1.prm
   RANKS_A 1 RANKS_B 2 IGNORE "wall_time,fluid_residual,linear_iterations"
-  TOLERANCES "-r 1e-8 -a 1e-8")
+  TOLERANCES "-2 -r 1e-9 -a 1e-10")
 # Restart = unbroken run, bit for bit (wall time aside), at a checkpoint step.
 vofdem_restart_test(fluid/restart_np1 PRM scenes/fluid_transient.prm RANKS 1 SPLIT_STEP 10)
 vofdem_restart_test(fluid/restart_np2 PRM scenes/fluid_transient.prm RANKS 2 SPLIT_STEP 15)
@@ -141,12 +175,15 @@ vofdem_reference_test(fluid/dfg_2d_1 PRM ../prm/dfg-2d-1.prm
 vofdem_reference_test(fluid/dfg_2d_1_level2 PRM scenes/dfg_2d_1_level2.prm
   CHECKS "drag_coefficient=5.57953523384:3e-5,lift_coefficient=0.010618948146:3e-3,pressure_difference=0.11752016697:2e-2")
 # The short transient as a regression (cells, dofs, iterations, forces, CFL): fails if the
-# Kelly indicator, the CFL step control or the solution transfer change.
+# Kelly indicator, the CFL step control or the solution transfer change. Default strict
+# tolerances (1 rank repeats every printed digit).
 vofdem_scene_test(fluid/transient PRM scenes/fluid_transient.prm OUTPUT scenes/fluid_transient.output
-  IGNORE "wall_time,fluid_residual" TOLERANCES "-r 1e-7 -a 1e-9")
-# Slip walls (plug flow exact, KLU), Picard, grad-div, steady cycles with Kelly refinement.
-vofdem_scene_test(fluid/slip_channel PRM scenes/slip_channel.prm OUTPUT scenes/slip_channel.output
-  TOLERANCES "-r 1e-9 -a 1e-7")
+  IGNORE "wall_time,fluid_residual")
+# Slip walls (plug flow exact, KLU; measured velocity L2 error 8.6e-15, pressure 4.4e-13),
+# and the table as a regression. Picard, grad-div, steady cycles with Kelly refinement.
+vofdem_reference_test(fluid/slip_channel PRM scenes/slip_channel.prm
+  CHECKS "velocity_error_l2@1:1<=1e-13,pressure_error_l2@1:1<=1e-11,max_velocity=1:1e-12,flow_rate_inflow=-1:1e-12,flow_rate_outflow=1:1e-12"
+  EXPECTED scenes/slip_channel.output)
 vofdem_reference_test(fluid/dfg_2d_1_picard PRM scenes/dfg_2d_1_picard.prm
   CHECKS "drag_coefficient=5.57953523384:3e-5,lift_coefficient=0.010618948146:3e-3")
 vofdem_reference_test(fluid/dfg_2d_1_adaptive PRM scenes/dfg_2d_1_adaptive.prm
@@ -176,16 +213,28 @@ vofdem_reference_test(dem/wake_np2 PRM scenes/dem_wake.prm RANKS 2
 set_tests_properties(dem/wake_np2 PROPERTIES FIXTURES_REQUIRED "dem_bed;dem_wake")
 
 # --- coupling ----------------------------------------------------------------------------
+# The grains' volume conserved to round-off (README: 1.4e-15 over 5001 steps, 4.5e-15 through
+# adaptation on 2 ranks; measured 1.25e-15 and 4.3e-15): bounds 5e-15 and 2e-14.
 vofdem_reference_test(coupling/void_fraction PRM scenes/coupling_void_fraction.prm
-  CHECKS "void_fraction_conservation_error<=1e-12,particles=355:0")
+  CHECKS "void_fraction_conservation_error<=5e-15,particles=355:0")
 vofdem_reference_test(coupling/void_fraction_amr_np2 PRM scenes/coupling_void_fraction_amr.prm RANKS 2
-  CHECKS "void_fraction_conservation_error<=1e-12,particles=500:0")
+  CHECKS "void_fraction_conservation_error<=2e-14,particles=500:0")
+# The settling sphere to 0.15 s. Physics: within 0.2 % of the Koch-Hill balance at the
+# grain's void fraction (0.18444 m/s at 0.9987; measured +0.08 %), the momentum balance to
+# round-off (measured 4.8e-15 at most). Regression of the same run: the velocity to 1e-12
+# (measured: 1 and 2 ranks 5e-15 apart; `updated` -0.184544266823635).
+set(_settling "particles=1:0,momentum_balance_error<=1e-14,mean_particle_velocity_z=-0.18444:2e-3")
 vofdem_reference_test(coupling/settling_sphere PRM scenes/coupling_settling.prm
-  CHECKS "mean_particle_velocity_z=-0.18492:0.03,particles=1:0,momentum_balance_error<=1e-12")
+  CHECKS "${_settling},mean_particle_velocity_z=-0.184584469221224:1e-12")
 vofdem_reference_test(coupling/settling_sphere_np2 PRM scenes/coupling_settling.prm RANKS 2
-  CHECKS "mean_particle_velocity_z=-0.18492:0.03,particles=1:0,momentum_balance_error<=1e-12")
+  CHECKS "${_settling},mean_particle_velocity_z=-0.184584469221224:1e-12")
 vofdem_reference_test(coupling/settling_sphere_updated PRM scenes/coupling_settling_updated.prm
-  CHECKS "mean_particle_velocity_z=-0.18492:0.03,particles=1:0,momentum_balance_error<=1e-12")
+  CHECKS "${_settling},mean_particle_velocity_z=-0.184544266823635:1e-12")
+# The README's number: the shipped prm/settling-sphere.prm (0.3 s, about 25 s, so `long`)
+# settles at 0.18463 m/s (5 digits: within 3e-5) at the void fraction 0.9987 at the grain,
+# and to 1e-12 of the measured -0.184632691287214 m/s.
+vofdem_reference_test(coupling/settling_sphere_shipped PRM ../prm/settling-sphere.prm LABEL long
+  CHECKS "${_settling},mean_particle_velocity_z=-0.18463:3e-5,void_fraction_min=0.9987:1e-4,mean_particle_velocity_z=-0.184632691287214:1e-12")
 vofdem_restart_test(coupling/settling_restart_np1 PRM scenes/coupling_settling_restart.prm RANKS 1 SPLIT_STEP 30)
 # On 2 ranks the parallel direct solve of the fluid is not reproducible to the last bit (as
 # for vof/dam_break): the restarted run must agree to 1e-7 relative (measured: 2.6e-8 at most,
@@ -242,31 +291,41 @@ vofdem_reference_test(dem/region_random PRM scenes/dem_region_random.prm
   CHECKS "particles=300:0,max_overlap<=0,contacts<=0")
 
 # --- free surface (VOF) ------------------------------------------------------------------
-# Transport alone in the single vortex: water volume to 1e-10, bounds to 1e-12, fluxes
-# in discrete continuity (relative cell residual of the CG correction), the shape error at T
-# (0.0108639 measured; regression at 2 %). The same on 2 ranks, and on an adaptive mesh.
+# Transport alone in the single vortex: water volume to 1e-15, bounds to 1e-15, fluxes
+# in discrete continuity (relative cell residual of the CG correction, 1e-11), the shape error
+# at T (0.0108639 measured; physics at 2 %, and to 1e-12 as a regression). The same on 2
+# ranks, and on an adaptive mesh. Measured (relative volume error, alpha_min): 2.0e-16 and
+# -1.0e-17 on 1 and 2 ranks, 3.7e-15 and -1.4e-17 adaptive (bound 2e-14), continuity 1.5e-12.
+set(_vof_bounds "alpha_min>=-1e-15,alpha_max<=1.000000000000001")
 vofdem_reference_test(vof/vortex PRM scenes/vof_vortex.prm
-  CHECKS "|water_volume_error|<=1e-10,alpha_min>=-1e-12,alpha_max<=1.000000000001,vof_continuity_error<=1e-10,phase_fraction_error_l1=0.0108639:0.02")
+  CHECKS "|water_volume_error|<=1e-15,${_vof_bounds},vof_continuity_error<=1e-11,phase_fraction_error_l1=0.0108639:0.02,phase_fraction_error_l1=0.0108638913571807:1e-12")
 vofdem_reference_test(vof/vortex_np2 PRM scenes/vof_vortex.prm RANKS 2
-  CHECKS "|water_volume_error|<=1e-10,alpha_min>=-1e-12,alpha_max<=1.000000000001,phase_fraction_error_l1=0.0108639:0.02")
+  CHECKS "|water_volume_error|<=1e-15,${_vof_bounds},vof_continuity_error<=1e-11,phase_fraction_error_l1=0.0108639:0.02,phase_fraction_error_l1=0.0108638913571807:1e-12")
 vofdem_reference_test(vof/vortex_amr_np2 PRM scenes/vof_vortex_amr.prm RANKS 2
-  CHECKS "|water_volume_error|<=1e-10,alpha_min>=-1e-12,alpha_max<=1.000000000001,phase_fraction_error_l1=0.0062:0.25")
+  CHECKS "|water_volume_error|<=2e-14,${_vof_bounds},phase_fraction_error_l1=0.0062:0.25,phase_fraction_error_l1=0.00616082017037789:1e-12")
 # A prescribed (alpha_f, u) pair in continuity, through an inflow and an outflow.
+# Measured: volume 1.8e-16, alpha_min -1.1e-17; the full case stays 1 to the printed digits.
 vofdem_reference_test(vof/moving_void_fraction PRM scenes/vof_moving_void_fraction.prm
-  CHECKS "|water_volume_error|<=1e-10,alpha_min>=-1e-12,alpha_max<=1.000000000001")
+  CHECKS "|water_volume_error|<=1e-15,${_vof_bounds}")
 vofdem_reference_test(vof/moving_void_fraction_full PRM scenes/vof_moving_void_fraction_full.prm
-  CHECKS "alpha_min>=0.999999999999,alpha_max<=1.000000000001")
+  CHECKS "alpha_min>=0.999999999999999,${_vof_bounds}")
 # The dam break, short (tau = 1.1), with the fluid: volume, bounds, front; 1 and 2 ranks;
 # restart = unbroken run on 1 rank (the phase fraction and its fluid volumes are checkpointed
 # exactly). On 2 ranks two unbroken runs of this Q1/Q1 scene already differ at 1e-9 in
 # fluid_residual from step 1 (the parallel direct solve), so no bit-identical 2-rank restart here.
+# Measured: volume error 0 on every row, water_volume 1.5e-15 from a (2a) = 0.006532245 m^2,
+# alpha_min -2.6e-19; front at 0.0871629 (physics 1 %, regression 1e-12).
 vofdem_reference_test(vof/dam_break PRM scenes/vof_dam_break.prm
-  CHECKS "|water_volume_error|<=1e-10,water_volume=0.006532245:1e-10,alpha_min>=-1e-12,alpha_max<=1.000000000001,front_position=0.0871662:0.01")
+  CHECKS "|water_volume_error|<=1e-15,water_volume=0.006532245:1e-14,${_vof_bounds},front_position=0.0871662:0.01,front_position=0.0871629316666144:1e-12")
+# 1 and 2 ranks measured 4.8e-12 relative apart at most; alpha_min (round-off undershoots of
+# 1e-44 and 1e-31) compared absolutely, to 1e-20.
 vofdem_compare_test(vof/dam_break_np1_np2 PRM scenes/vof_dam_break.prm RANKS_A 1 RANKS_B 2
-  IGNORE "wall_time,fluid_residual,vof_correction_iterations,vof_continuity_error" TOLERANCES "-r 1e-6 -a 1e-9")
+  IGNORE "wall_time,fluid_residual,vof_correction_iterations,vof_continuity_error"
+  TOLERANCES "-2 -r 1e-10 -a 1e-10" COLUMN_TOLERANCES "alpha_min:-r 1e300 -a 1e-20")
 vofdem_restart_test(vof/dam_break_restart_np1 PRM scenes/vof_dam_break_restart.prm RANKS 1 SPLIT_STEP 17)
+# README: still water under air stays at rest to 2.5e-11 m/s (measured 2.69e-11 at most).
 vofdem_reference_test(vof/two_layers PRM scenes/vof_two_layers.prm
-  CHECKS "max_velocity<=1e-8,|water_volume_error|<=1e-12,alpha_min>=-1e-12,alpha_max<=1.000000000001")
+  CHECKS "max_velocity<=3e-11,|water_volume_error|<=1e-15,${_vof_bounds}")
 vofdem_restart_test(vof/vortex_amr_restart_np2 PRM scenes/vof_vortex_amr.prm RANKS 2 SPLIT_STEP 53)
 # Free-surface elevation along vertical lines (`Surface elevation points`), 2 ranks: a
 # surface stepping by one cell, on cell faces (the exact values to the motion of one step).
@@ -280,11 +339,11 @@ vofdem_reference_test(vof/static_drop PRM scenes/vof_static_drop.prm
 # 1.01697 -- above 1 at 16 x 32 cells: the 0.5 contour of the projected field is short by
 # about 1.5 % at this resolution, 1.0156 for the initial circle).
 vofdem_reference_test(vof/rising_bubble PRM scenes/vof_rising_bubble.prm
-  CHECKS "|water_volume_error|<=1e-10,bubble_center_y=0.568503:0.02,rise_velocity=0.201282:0.02,circularity=1.01697:0.02")
+  CHECKS "|water_volume_error|<=2e-15,bubble_center_y=0.568503:0.02,rise_velocity=0.201282:0.02,circularity=1.01697:0.02")
 # Weakly imposed no-slip (Nitsche): consistent, so Q2 Poiseuille stays exact (errors at
 # solver tolerance, as fluid/poiseuille); with Q1/Q1 the errors converge at the orders of
 # strong no-slip.
-vofdem_scene_test(fluid/poiseuille_weak PRM scenes/poiseuille_weak.prm
-  OUTPUT scenes/poiseuille_weak.output TOLERANCES "-r 1e-9 -a 1e-7")
+vofdem_reference_test(fluid/poiseuille_weak PRM scenes/poiseuille_weak.prm
+  CHECKS "${_poiseuille_exact}" EXPECTED scenes/poiseuille_weak.output)
 vofdem_convergence_test(fluid/poiseuille_weak_q1 PRM scenes/poiseuille_weak_q1.prm
   LEVELS "2 3 4 5" ORDERS "velocity_error_l2=2,velocity_error_h1=1")
