@@ -168,10 +168,11 @@ vofdem_convergence_test(fluid/bdf2_order PRM scenes/bdf_order.prm VARY "Fluid/Ma
 vofdem_convergence_test(fluid/bdf1_order PRM scenes/bdf1_order.prm VARY "Fluid/Maximum CFL"
   VALUES "0.2 0.1 0.05 0.025" ORDERS "velocity_error_l2=1")
 # DFG 2D-1 against Schaefer & Turek's reference values: the shipped scene (level 3, ~5 s:
-# c_D 9e-7, c_L 1.6e-4, dp 2.1e-3) and one level coarser (c_D 1.2e-5, c_L 1.4e-3), each
-# checked at about twice its measured error.
+# c_D 8.97e-7, c_L 1.64e-4, dp 2.06e-3; the README claims c_D to 9e-7 and c_L to 1.6e-4, so
+# those are checked at 1e-6 and 1.7e-4, dp at 2.5e-3, plus the measured values to 1e-12 as
+# a regression) and one level coarser (c_D 1.2e-5, c_L 1.4e-3), at about twice its error.
 vofdem_reference_test(fluid/dfg_2d_1 PRM ../prm/dfg-2d-1.prm
-  CHECKS "drag_coefficient=5.57953523384:2e-6,lift_coefficient=0.010618948146:4e-4,pressure_difference=0.11752016697:5e-3")
+  CHECKS "drag_coefficient=5.57953523384:1e-6,lift_coefficient=0.010618948146:1.7e-4,pressure_difference=0.11752016697:2.5e-3,drag_coefficient=5.57953023032427:1e-12,lift_coefficient=0.0106172105944081:1e-12,pressure_difference=0.117762598274037:1e-12")
 vofdem_reference_test(fluid/dfg_2d_1_level2 PRM scenes/dfg_2d_1_level2.prm
   CHECKS "drag_coefficient=5.57953523384:3e-5,lift_coefficient=0.010618948146:3e-3,pressure_difference=0.11752016697:2e-2")
 # The short transient as a regression (cells, dofs, iterations, forces, CFL): fails if the
@@ -263,11 +264,15 @@ function(_bed_test_1_2 NAME PRM CHECKS)
     set_tests_properties(${_name} PROPERTIES FIXTURES_REQUIRED coupling_bed)
   endforeach()
 endfunction()
+# Physics: the slab's gradient within 0.8 % of Koch-Hill at its void fraction (the README's
+# claim; measured +0.71 %, +0.62 % with the superficial inlet). Regressions to 1e-11 (1 and 2
+# ranks agree to 13 digits), balances a few times above the measured 5.9e-15 and 3.4e-16.
+set(_bed_balances "momentum_balance_error<=5e-14,void_fraction_conservation_error<=1e-14,particles=4800:0")
 _bed_test_1_2(coupling/packed_bed scenes/coupling_packed_bed.prm
-  "slab_pressure_gradient=2000.93:0.03,slab_pressure_gradient=2015.15809379457:1e-6,slab_void_fraction=0.442602713997321:1e-9,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0,pressure_drop=97.5021101313797:1e-6,bed_height=0.058237694390911:1e-9,bed_void_fraction=0.447610192861959:1e-9")
+  "slab_pressure_gradient=2000.93:0.008,slab_pressure_gradient=2015.15809379457:1e-11,slab_void_fraction=0.442602713997321:1e-12,${_bed_balances},pressure_drop=97.5021101313797:1e-11,bed_height=0.058237694390911:1e-12,bed_void_fraction=0.447610192861959:1e-12")
 # The same bed on the bottom boundary with a superficial-velocity inlet, 1 and 2 ranks.
 _bed_test_1_2(coupling/packed_bed_superficial scenes/coupling_packed_bed_superficial.prm
-  "flow_rate_zmin=-6.25e-6:1e-9,flow_rate_zmax=6.25e-6:1e-9,slab_pressure_gradient=2000.93:0.03,slab_pressure_gradient=2013.24570497126:1e-6,pressure_drop=104.192953309408:1e-6,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0")
+  "flow_rate_zmin=-6.25e-6:1e-12,flow_rate_zmax=6.25e-6:1e-12,slab_pressure_gradient=2000.93:0.008,slab_pressure_gradient=2013.24570497126:1e-11,pressure_drop=104.192953309408:1e-11,${_bed_balances}")
 # The fluidised bed, short: the plateau of its first 0.3 s on 2 ranks. The shipped prm
 # includes prm/packed-bed.prm relative to the project root; the test runs elsewhere, so it
 # reads a copy whose include has the absolute path (made here, from the shipped file).
@@ -278,8 +283,11 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${VOFDEM_SOURCE_D
 vofdem_reference_test(coupling/fluidized_bed_np2 PRM scenes/coupling_fluidized_bed.prm RANKS 2
   CHECKS "pressure_drop@0.24:0.3>=459.73,pressure_drop@0.24:0.3<=488.17,flow_rate_zmin=-3.125e-5:1e-9,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0")
 set_tests_properties(coupling/fluidized_bed_np2 PROPERTIES FIXTURES_REQUIRED coupling_bed)
+# Physics: within 3 % of Koch-Hill at its void fraction (measured +2.33 %) and, the README's
+# claim, within 1.3 % of the uniform mesh's 2015.158 Pa/m (measured +0.97 %); regression of
+# the gradient to 1e-11.
 vofdem_reference_test(coupling/packed_bed_adaptive PRM scenes/coupling_packed_bed_adaptive.prm
-  CHECKS "cells=132:0,slab_pressure_gradient=1988.39:0.03,slab_void_fraction=0.443192495658155:1e-9,momentum_balance_error<=1e-12,void_fraction_conservation_error<=1e-12,particles=4800:0")
+  CHECKS "cells=132:0,slab_pressure_gradient=1988.39:0.03,slab_pressure_gradient=2015.15809379457:0.013,slab_pressure_gradient=2034.79852813271:1e-11,slab_void_fraction=0.443192495658155:1e-12,${_bed_balances}")
 set_tests_properties(coupling/packed_bed_adaptive PROPERTIES FIXTURES_REQUIRED coupling_bed)
 
 # DEM materials: per-pair restitution with the walls and between grains
