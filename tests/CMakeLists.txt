@@ -112,12 +112,12 @@ endfunction()
 
 # Unbroken run = run stopped after SPLIT_STEP steps and resumed, bit for bit (wall time aside).
 function(vofdem_restart_test NAME)
-  cmake_parse_arguments(T "" "PRM;RANKS;SPLIT_STEP;LABEL;TOLERANCES" "" ${ARGN})
+  cmake_parse_arguments(T "" "PRM;RANKS;SPLIT_STEP;LABEL;TOLERANCES;COLUMN_TOLERANCES" "" ${ARGN})
   _vofdem_default(T_LABEL quick)
   _vofdem_prm(_prm ${T_PRM})
   set(_tol)
   if(T_TOLERANCES)
-    set(_tol "--restart-tolerances=${T_TOLERANCES}")
+    set(_tol "--restart-tolerances=${T_TOLERANCES}" "--column-tolerances=${T_COLUMN_TOLERANCES}")
   endif()
   add_test(NAME ${NAME}
     COMMAND ${Python3_EXECUTABLE} ${VOFDEM_TEST_DRIVER} restart --vofdem $<TARGET_FILE:vofdem>

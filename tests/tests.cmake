@@ -1,15 +1,16 @@
 # The list of tests. Quick ones run in CI; see tests/CMakeLists.txt for the helpers.
 
 # --- unit tests ----------------------------------------------------------------------
+# Default strict tolerances (tests/CMakeLists.txt): every printed number within 1e-12
+# relative; each unit test repeats its output exactly on one and on two ranks.
 vofdem_unit_test(statistics)
 vofdem_unit_test(exact_sum)
 vofdem_unit_test(exact_sum RANKS 2)
 vofdem_unit_test(grid_sum)
 vofdem_unit_test(grid_sum RANKS 2)
-vofdem_unit_test(weir_mesh TOLERANCES "-r 1e-6 -a 1e-12")
-# The output prints 2 to 5 digits, repeated exactly on one rank: the default strict tolerances.
+vofdem_unit_test(weir_mesh)
 vofdem_unit_test(dem_contact)
-vofdem_unit_test(drag_laws TOLERANCES "-r 1e-6 -a 1e-12")
+vofdem_unit_test(drag_laws)
 
 # --- scenes --------------------------------------------------------------------------
 # The default scene (prm/default.prm) as shipped, and on 2 ranks. Its mesh coarsens
@@ -238,12 +239,16 @@ vofdem_reference_test(coupling/settling_sphere_shipped PRM ../prm/settling-spher
   CHECKS "${_settling},mean_particle_velocity_z=-0.18463:3e-5,void_fraction_min=0.9987:1e-4,mean_particle_velocity_z=-0.184632691287214:1e-12")
 vofdem_restart_test(coupling/settling_restart_np1 PRM scenes/coupling_settling_restart.prm RANKS 1 SPLIT_STEP 30)
 # On 2 ranks the parallel direct solve of the fluid is not reproducible to the last bit (as
-# for vof/dam_break): the restarted run must agree to 1e-7 relative (measured: 2.6e-8 at most,
-# in quantities of 1e-17).
+# for vof/dam_break). Measured in two runs: every column within 5e-13 relative (the largest
+# in the lateral grain velocity, itself round-off of 1e-10 m/s) but fluid_residual (1.9e-7
+# and 8.7e-6 of 2e-17) and momentum_balance_error (round-off of 5e-20, 0.5 apart): strict
+# 1e-11 relative (the old "-a 1e-12 -r 1e-7" passed a grain velocity of 1e-6 m/s changed by
+# 1e-6 of itself), fluid_residual to 1e-4 relative, momentum_balance_error to 1e-18 absolute.
 vofdem_restart_test(coupling/settling_restart_np2 PRM scenes/coupling_settling_restart.prm RANKS 2 SPLIT_STEP 30
-  TOLERANCES "-a 1e-12 -r 1e-7")
+  TOLERANCES "-2 -r 1e-11 -a 1e-9"
+  COLUMN_TOLERANCES "fluid_residual:-r 1e-4,momentum_balance_error:-r 1e300 -a 1e-18")
 vofdem_reference_test(coupling/virtual_mass PRM scenes/coupling_virtual_mass.prm
-  CHECKS "mean_particle_velocity_z=-0.00491235872154980:1e-6")
+  CHECKS "mean_particle_velocity_z=-0.00491235872154980:1e-6,mean_particle_velocity_z=-0.00491235970791238:1e-12")
 # Pressure-gradient and viscous forces on fixed grains in Poiseuille flow (last row: each within
 # 1 % of 4 V_p 2 mu U / h^2; their sum, the stress force, below 6e-9 N = 1.4 % of either, which
 # fails if either has the wrong sign).

@@ -207,7 +207,8 @@ def main():
         with open(tables[0]) as a, open(tables[1]) as b:
             ta, tb = a.read(), b.read()
         if ta != tb:
-            if args.restart_tolerances and numdiff(tables[0], tables[1], args.restart_tolerances):
+            if args.restart_tolerances and numdiff(tables[0], tables[1], args.restart_tolerances,
+                                                   args.column_tolerances):
                 print("restart after step %d: %d rows equal within %s (not bit-identical)"
                       % (args.split_step, ta.count("\n") - 1, args.restart_tolerances))
                 return
