@@ -330,11 +330,12 @@ vofdem_reference_test(vof/moving_void_fraction_full PRM scenes/vof_moving_void_f
 # alpha_min -2.6e-19; front at 0.0871629 (physics 1 %, regression 1e-12).
 vofdem_reference_test(vof/dam_break PRM scenes/vof_dam_break.prm
   CHECKS "|water_volume_error|<=1e-15,water_volume=0.006532245:1e-14,${_vof_bounds},front_position=0.0871662:0.01,front_position=0.0871629316666144:1e-12")
-# 1 and 2 ranks measured 4.8e-12 relative apart at most; alpha_min (round-off undershoots of
-# 1e-44 and 1e-31) compared absolutely, to 1e-20.
+# 1 and 2 ranks measured 4.8e-12 relative apart at most; alpha_min (round-off undershoots
+# from 1e-44 to 2.6e-19, different on 1 and 2 ranks) compared absolutely, to 1e-17 (the
+# reference test vof/dam_break bounds it by -1e-15).
 vofdem_compare_test(vof/dam_break_np1_np2 PRM scenes/vof_dam_break.prm RANKS_A 1 RANKS_B 2
   IGNORE "wall_time,fluid_residual,vof_correction_iterations,vof_continuity_error"
-  TOLERANCES "-2 -r 1e-10 -a 1e-10" COLUMN_TOLERANCES "alpha_min:-r 1e300 -a 1e-20")
+  TOLERANCES "-2 -r 1e-10 -a 1e-10" COLUMN_TOLERANCES "alpha_min:-r 1e300 -a 1e-17")
 vofdem_restart_test(vof/dam_break_restart_np1 PRM scenes/vof_dam_break_restart.prm RANKS 1 SPLIT_STEP 17)
 # README: still water under air stays at rest to 2.5e-11 m/s (measured 2.69e-11 at most).
 vofdem_reference_test(vof/two_layers PRM scenes/vof_two_layers.prm
