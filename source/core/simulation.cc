@@ -111,6 +111,7 @@ namespace vofdem
                       "Polynomial degree of the mapping (2 follows curved boundaries "
                       "inside cells).");
     prm.leave_subsection();
+    Postprocessing<dim>::declare_parameters(prm);
   }
 
 
@@ -135,6 +136,7 @@ namespace vofdem
     mesh.parse_parameters(prm, dim);
     boundaries = mesh.boundary_info(dim);
     adaptivity.parse_parameters(prm, mesh.initial_refinement);
+    postprocessing.parse_parameters(prm);
     prm.enter_subsection("Load balancing");
     load_balance_frequency     = prm.get_integer("Frequency");
     partition_weights.cell     = prm.get_integer("Cell weight");
@@ -305,6 +307,7 @@ namespace vofdem
 
     // Every check that needs the whole scene, before any work.
     adaptivity.check(context());
+    postprocessing.check(context());
 
     if (!checkpoint.resume)
       for (auto *p : physics)
@@ -429,6 +432,8 @@ namespace vofdem
   void
   Simulation<dim>::add_statistics_row()
   {
+    // the postprocessors' output of this state, whose numbers the row then repeats
+    postprocessing.execute_if_due(context());
     SectionTimer::Scope scope(timer, "statistics");
     statistics.add_integer("step", time.step);
     statistics.add("time", time.time);
@@ -443,6 +448,7 @@ namespace vofdem
       statistics.add("partition_imbalance", measured_imbalance);
     for (auto *p : physics)
       p->add_statistics(statistics);
+    postprocessing.add_statistics(statistics);
     const std::string bad = statistics.first_non_finite();
     if (!bad.empty())
       {
@@ -542,6 +548,8 @@ namespace vofdem
       balance << std::hexfloat << imbalance_after_partition << ' ' << measured_imbalance;
       states["(load balancing)"] = balance.str();
     }
+    if (!postprocessing.empty())
+      states["(postprocess)"] = postprocessing.save_state();
     if (root)
       {
         std::ofstream                 file(dir / "metadata");
@@ -611,6 +619,11 @@ namespace vofdem
         imbalance_after_partition = std::strtod(after.c_str(), nullptr); // (hexfloat)
         measured_imbalance        = std::strtod(measured.c_str(), nullptr);
         states.erase(b);
+      }
+    if (const auto p = states.find("(postprocess)"); p != states.end())
+      {
+        postprocessing.load_state(p->second);
+        states.erase(p);
       }
     check_input(states.size() == physics.size(),
                 "Resume: the checkpoint holds " + std::to_string(states.size()) +
@@ -697,6 +710,7 @@ namespace vofdem
       {
         read_checkpoint();
         statistics.open(statistics_file, time.step);
+        postprocessing.open_files(context(), true);
       }
     else
       {
@@ -725,6 +739,7 @@ namespace vofdem
         MPI_Barrier(mpi_communicator);
 
         statistics.open(statistics_file);
+        postprocessing.open_files(context(), false);
         add_statistics_row();
         write_output();
       }
@@ -792,6 +807,8 @@ namespace vofdem
     write_output();
     if ((checkpoint.at_end || finished_early) && last_checkpoint_step != time.step)
       write_checkpoint();
+    // (after the checkpoint, which then holds the postprocessors' state of their schedule)
+    postprocessing.execute_at_end(context());
     print_progress(true);
 
     std::string written = "statistics.csv";
@@ -800,6 +817,8 @@ namespace vofdem
     for (const auto *p : physics)
       for (const auto &file : p->output_files())
         written += ", " + file;
+    for (const auto &file : postprocessing.output_files())
+      written += ", " + file;
     if (last_checkpoint_step == time.step && time.step != resumed_step)
       written += ", checkpoint";
     pcout << "Finished at step " << time.step << ", t = " << time.time << " s. Results in '"

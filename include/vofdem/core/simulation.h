@@ -17,6 +17,7 @@
 #include <vofdem/core/section_timer.h>
 #include <vofdem/core/statistics.h>
 #include <vofdem/core/time_state.h>
+#include <vofdem/postprocess/postprocessing.h>
 
 #include <array>
 #include <memory>
@@ -38,7 +39,8 @@ namespace vofdem
   class Simulation
   {
   public:
-    /** `subsection Load balancing` and `Mapping degree` of `subsection Mesh`. */
+    /** `subsection Load balancing`, `Mapping degree` of `subsection Mesh` and
+        `subsection Postprocess`. */
     static void
     declare_parameters(dealii::ParameterHandler &prm);
 
@@ -97,6 +99,7 @@ namespace vofdem
     MeshParameters              mesh;
     BoundaryInfo                boundaries;
     Adaptivity<dim>             adaptivity;
+    Postprocessing<dim>         postprocessing;
     unsigned int                mapping_degree         = 1;
     unsigned int                load_balance_frequency = 0;
     PartitionWeights            partition_weights;
