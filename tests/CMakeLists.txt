@@ -33,6 +33,19 @@ macro(_vofdem_default _var)
   endif()
 endmacro()
 
+# `--output-file` arguments of the driver for FILES (NAME=EXPECTED, or NAME), in _var.
+function(_vofdem_output_files _var)
+  set(_args)
+  foreach(_f ${ARGN})
+    if(_f MATCHES "^([^=]+)=(.+)$")
+      list(APPEND _args --output-file "${CMAKE_MATCH_1}=${CMAKE_CURRENT_SOURCE_DIR}/${CMAKE_MATCH_2}")
+    else()
+      list(APPEND _args --output-file "${_f}")
+    endif()
+  endforeach()
+  set(${_var} ${_args} PARENT_SCOPE)
+endfunction()
+
 function(_vofdem_labels _name _ranks _label)
   set_tests_properties(${_name} PROPERTIES LABELS "${_label}" PROCESSORS ${_ranks})
 endfunction()
@@ -69,9 +82,11 @@ ${NUMDIFF_EXECUTABLE} ${T_TOLERANCES} ${_expected} ${_out}; fi"
   _vofdem_labels(${_test} ${T_RANKS} ${T_LABEL})
 endfunction()
 
-# A scene test: run PRM on RANKS ranks, compare statistics.csv (less IGNORE columns) with OUTPUT.
+# A scene test: run PRM on RANKS ranks, compare statistics.csv (less IGNORE columns) with OUTPUT
+# (and each output file of FILES "name=expected file" with its expected file).
 function(vofdem_scene_test NAME)
-  cmake_parse_arguments(T "" "PRM;RANKS;OUTPUT;IGNORE;TOLERANCES;LABEL;EVERY" "" ${ARGN})
+  cmake_parse_arguments(T "" "PRM;RANKS;OUTPUT;IGNORE;TOLERANCES;LABEL;EVERY" "FILES" ${ARGN})
+  _vofdem_output_files(_files ${T_FILES})
   _vofdem_default(T_EVERY 1)
   _vofdem_default(T_RANKS 1)
   _vofdem_default(T_TOLERANCES "-r 1e-8 -a 1e-12")
@@ -82,13 +97,15 @@ function(vofdem_scene_test NAME)
     COMMAND ${Python3_EXECUTABLE} ${VOFDEM_TEST_DRIVER} run --vofdem $<TARGET_FILE:vofdem>
       --prm ${_prm} --workdir ${CMAKE_CURRENT_BINARY_DIR}/work/${NAME} --ranks ${T_RANKS}
       --expected ${CMAKE_CURRENT_SOURCE_DIR}/${T_OUTPUT} --ignore ${T_IGNORE}
-      --tolerances "${T_TOLERANCES}" --every ${T_EVERY})
+      --tolerances "${T_TOLERANCES}" --every ${T_EVERY} ${_files})
   _vofdem_labels(${NAME} ${T_RANKS} ${T_LABEL})
 endfunction()
 
-# The same scene on RANKS_A and RANKS_B ranks must agree within TOLERANCES.
+# The same scene on RANKS_A and RANKS_B ranks must agree within TOLERANCES (statistics.csv,
+# and each output file named in FILES).
 function(vofdem_compare_test NAME)
-  cmake_parse_arguments(T "" "PRM;RANKS_A;RANKS_B;IGNORE;TOLERANCES;LABEL" "" ${ARGN})
+  cmake_parse_arguments(T "" "PRM;RANKS_A;RANKS_B;IGNORE;TOLERANCES;LABEL" "FILES" ${ARGN})
+  _vofdem_output_files(_files ${T_FILES})
   _vofdem_default(T_TOLERANCES "-r 1e-8 -a 1e-12")
   _vofdem_default(T_LABEL quick)
   _vofdem_default(T_IGNORE wall_time)
@@ -96,13 +113,16 @@ function(vofdem_compare_test NAME)
   add_test(NAME ${NAME}
     COMMAND ${Python3_EXECUTABLE} ${VOFDEM_TEST_DRIVER} compare --vofdem $<TARGET_FILE:vofdem>
       --prm ${_prm} --workdir ${CMAKE_CURRENT_BINARY_DIR}/work/${NAME}
-      --ranks ${T_RANKS_A} --ranks-b ${T_RANKS_B} --ignore ${T_IGNORE} --tolerances "${T_TOLERANCES}")
+      --ranks ${T_RANKS_A} --ranks-b ${T_RANKS_B} --ignore ${T_IGNORE} --tolerances "${T_TOLERANCES}"
+      ${_files})
   _vofdem_labels(${NAME} ${T_RANKS_B} ${T_LABEL})
 endfunction()
 
-# Unbroken run = run stopped after SPLIT_STEP steps and resumed, bit for bit (wall time aside).
+# Unbroken run = run stopped after SPLIT_STEP steps and resumed, bit for bit (wall time aside;
+# and each output file named in FILES, bit for bit).
 function(vofdem_restart_test NAME)
-  cmake_parse_arguments(T "" "PRM;RANKS;SPLIT_STEP;LABEL;TOLERANCES" "" ${ARGN})
+  cmake_parse_arguments(T "" "PRM;RANKS;SPLIT_STEP;LABEL;TOLERANCES" "FILES" ${ARGN})
+  _vofdem_output_files(_files ${T_FILES})
   _vofdem_default(T_LABEL quick)
   _vofdem_prm(_prm ${T_PRM})
   set(_tol)
@@ -112,7 +132,7 @@ function(vofdem_restart_test NAME)
   add_test(NAME ${NAME}
     COMMAND ${Python3_EXECUTABLE} ${VOFDEM_TEST_DRIVER} restart --vofdem $<TARGET_FILE:vofdem>
       --prm ${_prm} --workdir ${CMAKE_CURRENT_BINARY_DIR}/work/${NAME} --ranks ${T_RANKS}
-      --split-step ${T_SPLIT_STEP} ${_tol})
+      --split-step ${T_SPLIT_STEP} ${_tol} ${_files})
   _vofdem_labels(${NAME} ${T_RANKS} ${T_LABEL})
 endfunction()
 
@@ -156,16 +176,21 @@ function(vofdem_convergence_test NAME)
 endfunction()
 
 # Runs a scene and checks columns of its last row against reference values
-# (CHECKS "column=value:relative_tolerance,...").
+# (CHECKS "column=value:relative_tolerance,...", see scripts/vofdem_test.py), and each output
+# file of FILES "name=expected file" against its expected file (FILE_TOLERANCES).
 function(vofdem_reference_test NAME)
-  cmake_parse_arguments(T "" "PRM;RANKS;CHECKS;LABEL" "" ${ARGN})
+  cmake_parse_arguments(T "" "PRM;RANKS;CHECKS;LABEL;FILE_TOLERANCES" "FILES" ${ARGN})
+  _vofdem_output_files(_files ${T_FILES})
+  if(T_FILE_TOLERANCES)
+    list(APPEND _files "--file-tolerances=${T_FILE_TOLERANCES}")
+  endif()
   _vofdem_default(T_RANKS 1)
   _vofdem_default(T_LABEL quick)
   _vofdem_prm(_prm ${T_PRM})
   add_test(NAME ${NAME}
     COMMAND ${Python3_EXECUTABLE} ${VOFDEM_TEST_DRIVER} reference --vofdem $<TARGET_FILE:vofdem>
       --prm ${_prm} --workdir ${CMAKE_CURRENT_BINARY_DIR}/work/${NAME} --ranks ${T_RANKS}
-      --checks "${T_CHECKS}")
+      --checks "${T_CHECKS}" ${_files})
   _vofdem_labels(${NAME} ${T_RANKS} ${T_LABEL})
 endfunction()
 

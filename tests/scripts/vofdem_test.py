@@ -17,6 +17,10 @@ Modes:
   convergence  run a scene at several `Initial global refinement` levels, print the
            errors and observed orders, and check the orders of the two finest levels:
            `column=order` within --order-tolerance, `column>=order` at least that
+--output-file NAME=EXPECTED (run, reference) also compares the scene's output file NAME (a
+CSV file of a postprocessor) with EXPECTED by numdiff with --file-tolerances; --output-file
+NAME (compare, restart) compares the two runs' files NAME, like their statistics tables. A
+reference check "a-b<=bound" bounds the difference of two columns in every row.
 Set VOFDEM_UPDATE_EXPECTED=1 to write the expected file of a `run` test instead of
 comparing (only when the change in the numbers is understood; say why in the commit).
 """
@@ -79,6 +83,66 @@ def numdiff(expected, actual, tolerances):
     return proc.returncode == 0
 
 
+def csv_as_table(csv_file, out_file):
+    """The CSV file with blanks for commas (numdiff may read a comma as a thousands
+    separator)."""
+    with open(csv_file) as f:
+        text = f.read()
+    with open(out_file, "w") as f:
+        f.write(text.replace(",", " "))
+
+
+def compare_output_files(args, dir_a, dir_b, tolerances, exact=False):
+    """Compare each --output-file of the runs in dir_a and dir_b (compare, restart)."""
+    ok = True
+    for name in args.output_file:
+        a, b = os.path.join(dir_a, name), os.path.join(dir_b, name)
+        for path in (a, b):
+            if not os.path.exists(path):
+                print("missing output file %s" % path)
+                return False
+        if exact:
+            with open(a) as fa, open(b) as fb:
+                same = fa.read() == fb.read()
+            if not same:
+                numdiff(a, b, "-r 0 -a 0")
+                print("%s differs between %s and %s" % (name, dir_a, dir_b))
+            else:
+                print("%s identical" % name)
+            ok = ok and same
+            continue
+        ta, tb = a + ".txt", b + ".txt"
+        csv_as_table(a, ta)
+        csv_as_table(b, tb)
+        good = numdiff(ta, tb, tolerances)
+        print("%s %s" % (name, "agrees" if good else "DIFFERS"))
+        ok = ok and good
+    return ok
+
+
+def check_output_files(args, output_dir):
+    """Compare each --output-file NAME=EXPECTED of a run with its expected file."""
+    ok = True
+    for item in args.output_file:
+        name, expected = item.split("=", 1)
+        actual = os.path.join(output_dir, name)
+        if not os.path.exists(actual):
+            print("missing output file %s" % actual)
+            ok = False
+            continue
+        if os.environ.get("VOFDEM_UPDATE_EXPECTED"):
+            shutil.copy(actual, expected)
+            print("wrote", expected)
+            continue
+        ta, tb = actual + ".expected.txt", actual + ".txt"
+        csv_as_table(expected, ta)
+        csv_as_table(actual, tb)
+        good = numdiff(ta, tb, args.file_tolerances)
+        print("%s %s %s" % (name, "matches" if good else "DIFFERS from", expected))
+        ok = ok and good
+    return ok
+
+
 def fresh(workdir):
     if os.path.isdir(workdir):
         shutil.rmtree(workdir)
@@ -122,6 +186,11 @@ def main():
                    help="files that must exist in the work folder afterwards (error tests)")
     p.add_argument("--touch", action="append", default=[],
                    help="files to create in the work folder first (error tests)")
+    p.add_argument("--output-file", action="append", default=[],
+                   help="NAME=EXPECTED (run, reference) or NAME (compare, restart): an output "
+                        "file to compare too")
+    p.add_argument("--file-tolerances", default="-r 1e-12 -a 1e-15",
+                   help="numdiff tolerances for --output-file NAME=EXPECTED")
     args = p.parse_args()
     ignore = set(args.ignore.split(",")) | {"wall_time"}
     fresh(args.workdir)
@@ -133,11 +202,12 @@ def main():
         run_or_fail(args, w, scene, args.ranks)
         table = os.path.join(w, "statistics.txt")
         reduce_statistics(os.path.join(w, "output", "statistics.csv"), ignore, table, args.every)
+        files_ok = check_output_files(args, os.path.join(w, "output"))
         if os.environ.get("VOFDEM_UPDATE_EXPECTED"):
             shutil.copy(table, args.expected)
             print("wrote", args.expected)
             return
-        sys.exit(0 if numdiff(args.expected, table, args.tolerances) else 1)
+        sys.exit(0 if numdiff(args.expected, table, args.tolerances) and files_ok else 1)
 
     if args.mode == "compare":
         tables = []
@@ -148,7 +218,9 @@ def main():
             table = os.path.join(w, "statistics_%s.txt" % tag)
             reduce_statistics(os.path.join(w, "output_%s" % tag, "statistics.csv"), ignore, table)
             tables.append(table)
-        sys.exit(0 if numdiff(tables[0], tables[1], args.tolerances) else 1)
+        files_ok = compare_output_files(args, os.path.join(w, "output_a"),
+                                        os.path.join(w, "output_b"), args.tolerances)
+        sys.exit(0 if numdiff(tables[0], tables[1], args.tolerances) and files_ok else 1)
 
     if args.mode == "restart":
         full = os.path.join(w, "full.prm")
@@ -180,6 +252,9 @@ def main():
             numdiff(tables[0], tables[1], "-r 0 -a 0")
             sys.exit("restarted run differs from the unbroken run")
         print("restart after step %d: %d rows identical" % (args.split_step, ta.count("\n") - 1))
+        if not compare_output_files(args, os.path.join(w, "full"), os.path.join(w, "split"),
+                                    "", exact=True):
+            sys.exit("an output file of the restarted run differs from the unbroken run's")
         return
 
     if args.mode == "reference":
@@ -214,7 +289,12 @@ def main():
                     name = name[4:-1]
                 magnitude = name.startswith("|") and name.endswith("|")
                 name = name.strip("|")
-                values = [float(r[name]) for r in window]
+                if name not in rows[0] and "-" in name:
+                    # the difference of two columns
+                    first, second = name.split("-", 1)
+                    values = [float(r[first]) - float(r[second]) for r in window]
+                else:
+                    values = [float(r[name]) for r in window]
                 if magnitude:
                     values = [abs(v) for v in values]
                 if some:
@@ -238,6 +318,7 @@ def main():
             print("%-22s %.12g  reference %.12g  relative error %.2e (allowed %.1e) %s" % (
                 name, got, value, error, tolerance, "ok" if good else "FAILED"))
             ok = ok and good
+        ok = check_output_files(args, os.path.join(w, "output")) and ok
         sys.exit(0 if ok else 1)
 
     if args.mode == "convergence":
