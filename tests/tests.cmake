@@ -33,6 +33,9 @@ vofdem_scene_test(scenes/weir_2d PRM scenes/weir_2d.prm OUTPUT scenes/weir_2d.ou
 vofdem_scene_test(scenes/weir_3d PRM scenes/weir_3d.prm RANKS 2 OUTPUT scenes/weir_3d.output)
 vofdem_scene_test(scenes/gmsh PRM scenes/gmsh.prm OUTPUT scenes/gmsh.output)
 
+# --- postprocessors ------------------------------------------------------------------
+include(${CMAKE_CURRENT_SOURCE_DIR}/postprocess.cmake)
+
 # --- bad input ----------------------------------------------------------------------
 include(${CMAKE_CURRENT_SOURCE_DIR}/bad_input.cmake)
 add_test(NAME bad_input/missing_scene_file

@@ -1,0 +1,33 @@
+# The postprocessors (`subsection Postprocess`); the scenes are in tests/postprocess/.
+
+# Bed profile on hand-made steps of grains at rest on a lattice (2 layers for x < 12 mm,
+# 4 beyond): the heights are the tops of the grains, 4 mm and 8 mm, exactly (see the scenes);
+# the CSV files are checked row by row against the analytic values.
+vofdem_reference_test(postprocess/bed_step_2d PRM postprocess/bed_step_2d.prm
+  CHECKS "bed_profile_min=0.004:1e-12,bed_profile_max=0.008:1e-12,bed_profile_mean=0.006:1e-12"
+  FILES "bed_profile.csv=postprocess/bed_step_2d.bed_profile.csv")
+vofdem_reference_test(postprocess/bed_step_3d_np2 PRM postprocess/bed_step_3d.prm RANKS 2
+  CHECKS "bed_profile_min=0.004:1e-12,bed_profile_max=0.008:1e-12,bed_profile_mean=0.006:1e-12"
+  FILES "bed_profile.csv=postprocess/bed_step_3d.bed_profile.csv")
+vofdem_reference_test(postprocess/bed_step_3d_averaged PRM postprocess/bed_step_3d_averaged.prm
+  CHECKS "bed_profile_min=0.004:1e-12,bed_profile_max=0.008:1e-12"
+  FILES "bed_profile.csv=postprocess/bed_step_3d_averaged.bed_profile.csv")
+
+# The settled bed of prm/bed-column.prm (the fixture of coupling/bed_column), with the shipped
+# scene's bed profile: flat to within one grain diameter over its 36 columns; the same numbers
+# on 1 and 2 ranks, bit for bit (statistics and bed_profile.csv).
+vofdem_reference_test(postprocess/bed_column_flat PRM postprocess/bed_column_flat.prm
+  CHECKS "bed_profile_max-bed_profile_min<=0.002,particles=4800:0")
+set_tests_properties(postprocess/bed_column_flat PROPERTIES FIXTURES_REQUIRED coupling_bed)
+vofdem_compare_test(postprocess/bed_column_np1_np2 PRM postprocess/bed_column_flat.prm
+  RANKS_A 1 RANKS_B 2 TOLERANCES "-r 0 -a 0" FILES bed_profile.csv)
+set_tests_properties(postprocess/bed_column_np1_np2 PROPERTIES FIXTURES_REQUIRED coupling_bed)
+
+# Restart: stopped off the output schedule and resumed, bed_profile.csv as the unbroken run's.
+vofdem_restart_test(postprocess/bed_restart_np1 PRM postprocess/bed_restart.prm RANKS 1
+  SPLIT_STEP 600 FILES bed_profile.csv)
+
+# Bad input: a bed profile needs grains.
+vofdem_error_test(postprocess/bed_profile_without_particles
+  PRM postprocess/bed_profile_without_particles.prm
+  MESSAGE "The `bed profile` postprocessor in `List` of `subsection Postprocess` needs grains")
