@@ -50,11 +50,10 @@ namespace vofdem
 
   /**
    * h_b on columns of the domain (doc/models.md, "Bed profile"): the grains' solid fraction
-   * in a window of `Window height` sliding up each column, in steps of a thin bin; the
-   * bed surface is where it first drops below `Solid fraction threshold` above the first
-   * window that reached it. The grain volumes in each bin are sums on a grid that does
-   * not depend on the order of the grains (GridSums), so the profile is the same bit for
-   * bit on any number of ranks and after a restart.
+   * in a window of `Window height` moved along each column in steps of a thin bin; the
+   * bed surface is the highest height where it crosses `Solid fraction threshold`. The grain
+   * volumes in each bin are sums on a grid that does not depend on the order of the grains
+   * (GridSums), so the profile is the same bit for bit on any number of ranks and after a restart.
    */
   template <int dim>
   class BedProfile : public Postprocessor<dim>
@@ -85,8 +84,8 @@ namespace vofdem
       prm.declare_entry("Solid fraction threshold",
                         "0.3",
                         Patterns::Double(0., 1.),
-                        "The bed surface is where the solid fraction in the window drops "
-                        "below this, going up. Half the fraction inside the bed puts it at "
+                        "The bed surface is the highest height where the solid fraction in "
+                        "the window crosses this. Half the fraction inside the bed puts it at "
                         "the top of the top layer's grains: about 0.3 for a random bed of "
                         "spheres (3D), 0.4 of discs (2D).");
       prm.declare_entry("Average over y",
@@ -302,7 +301,7 @@ namespace vofdem
     sums.reduce(context.mpi_communicator);
 
     // Each column: the windows k (bins k ... k + n - 1, centre z0 + k bin + window / 2)
-    // from the lowest that holds a grain up; inside the domain only.
+    // inside the domain.
     const long long n = bins_in_window;
     const long long last_start =
       std::max(0LL,
@@ -316,24 +315,22 @@ namespace vofdem
             v += sums.value(c * n_bins + (j - first_bin));
           return v / (area * window);
         };
-        bool   reached  = false;
-        double previous = 0;
-        for (long long k = std::max(0LL, first_bin - n + 1); k <= last_start; ++k)
+        // From the top down: the highest window that reaches the threshold, and the one
+        // above it (windows above every grain hold nothing).
+        const long long lowest = std::max(0LL, first_bin - n + 1);
+        double          above  = 0;
+        for (long long k = std::min(last_start, first_bin + n_bins); k >= lowest; --k)
           {
             const double phi = fraction(k);
-            if (!reached)
-              reached = phi >= threshold;
-            else if (phi < threshold)
+            if (phi >= threshold)
               {
-                heights[c] = z0 + (k - 1) * bin + 0.5 * window +
-                             bin * (previous - threshold) / (previous - phi);
+                heights[c] =
+                  k == last_start ? // the bed fills the column to the top
+                    upper[up] :
+                    z0 + k * bin + 0.5 * window + bin * (phi - threshold) / (phi - above);
                 break;
               }
-            previous = phi;
-            if (k == last_start && reached)
-              heights[c] = upper[up]; // the bed fills the column to the top
-            if (!reached && k >= first_bin + n_bins)
-              break; // above every grain: a bare column
+            above = phi;
           }
       }
 
