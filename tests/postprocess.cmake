@@ -32,6 +32,8 @@ set_tests_properties(postprocess/bed_column_np1_np2 PROPERTIES FIXTURES_REQUIRED
 # Restart: stopped off the output schedule and resumed, bed_profile.csv as the unbroken run's.
 vofdem_restart_test(postprocess/bed_restart_np1 PRM postprocess/bed_restart.prm RANKS 1
   SPLIT_STEP 600 FILES bed_profile.csv)
+vofdem_restart_test(postprocess/bed_restart_np2 PRM postprocess/bed_restart.prm RANKS 2
+  SPLIT_STEP 600 FILES bed_profile.csv)
 
 # Bad input: a bed profile needs grains.
 vofdem_error_test(postprocess/bed_profile_without_particles
