@@ -226,20 +226,23 @@ vofdem_reference_test(coupling/void_fraction_amr_np2 PRM scenes/coupling_void_fr
   CHECKS "void_fraction_conservation_error<=2e-14,particles=500:0")
 # The settling sphere to 0.15 s. Physics: within 0.2 % of the Koch-Hill balance at the
 # grain's void fraction (0.18444 m/s at 0.9987; measured +0.08 %), the momentum balance to
-# round-off (measured 4.8e-15 at most). Regression of the same run: the velocity to 1e-12
-# (measured: 1 and 2 ranks 5e-15 apart; `updated` -0.184544266823635).
+# round-off (measured 4.7e-15 at most). Regression of the same run: the velocity to 1e-12
+# (measured: 1 and 2 ranks the same digits; `updated` -0.184587575102424). Re-recorded in
+# session 14 when the coupled step was put in order (the grains feel the fluid of the step
+# just solved): -0.184584469221224 and -0.184544266823635 before.
 set(_settling "particles=1:0,momentum_balance_error<=1e-14,mean_particle_velocity_z=-0.18444:2e-3")
 vofdem_reference_test(coupling/settling_sphere PRM scenes/coupling_settling.prm
-  CHECKS "${_settling},mean_particle_velocity_z=-0.184584469221224:1e-12")
+  CHECKS "${_settling},mean_particle_velocity_z=-0.184591072276331:1e-12")
 vofdem_reference_test(coupling/settling_sphere_np2 PRM scenes/coupling_settling.prm RANKS 2
-  CHECKS "${_settling},mean_particle_velocity_z=-0.184584469221224:1e-12")
+  CHECKS "${_settling},mean_particle_velocity_z=-0.184591072276331:1e-12")
 vofdem_reference_test(coupling/settling_sphere_updated PRM scenes/coupling_settling_updated.prm
-  CHECKS "${_settling},mean_particle_velocity_z=-0.184544266823635:1e-12")
+  CHECKS "${_settling},mean_particle_velocity_z=-0.184587575102424:1e-12")
 # The README's number: the shipped prm/settling-sphere.prm (0.3 s, about 25 s, so `long`)
-# settles at 0.18463 m/s (5 digits: within 3e-5) at the void fraction 0.9987 at the grain,
-# and to 1e-12 of the measured -0.184632691287214 m/s.
+# settles at 0.18464 m/s (5 digits: within 3e-5) at the void fraction 0.9987 at the grain,
+# and to 1e-12 of the measured -0.184643082952247 m/s (session 14, the coupled step in order;
+# -0.184632691287214 before, when the grains felt the fluid of the step before).
 vofdem_reference_test(coupling/settling_sphere_shipped PRM ../prm/settling-sphere.prm LABEL long
-  CHECKS "${_settling},mean_particle_velocity_z=-0.18463:3e-5,void_fraction_min=0.9987:1e-4,mean_particle_velocity_z=-0.184632691287214:1e-12")
+  CHECKS "${_settling},mean_particle_velocity_z=-0.18464:3e-5,void_fraction_min=0.9987:1e-4,mean_particle_velocity_z=-0.184643082952247:1e-12")
 vofdem_restart_test(coupling/settling_restart_np1 PRM scenes/coupling_settling_restart.prm RANKS 1 SPLIT_STEP 30)
 # On 2 ranks the parallel direct solve of the fluid is not reproducible to the last bit (as
 # for vof/dam_break). Measured in two runs: every column within 5e-13 relative (the largest
