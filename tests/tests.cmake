@@ -165,7 +165,12 @@ vofdem_compare_test(fluid/transient_q1_gmres_np1_np2 PRM scenes/fluid_transient_
   TOLERANCES "-2 -r 1e-9 -a 1e-10")
 # Restart = unbroken run, bit for bit (wall time aside), at a checkpoint step.
 vofdem_restart_test(fluid/restart_np1 PRM scenes/fluid_transient.prm RANKS 1 SPLIT_STEP 10)
-vofdem_restart_test(fluid/restart_np2 PRM scenes/fluid_transient.prm RANKS 2 SPLIT_STEP 15)
+# On 2 ranks under load the final Newton residual (about 1e-12, below the tolerance 1e-11) is
+# not bitwise reproducible: seen 1.0e-20 apart (2.6e-8 relative) in 1 of 3 runs while two
+# other runs shared the 2 cores (session 14), every other column identical. That column to
+# 1e-18 absolute, every other column bit for bit (the checkpoint bytes are then not compared).
+vofdem_restart_test(fluid/restart_np2 PRM scenes/fluid_transient.prm RANKS 2 SPLIT_STEP 15
+  TOLERANCES "-2 -r 0 -a 0" COLUMN_TOLERANCES "fluid_residual:-r 1e300 -a 1e-18")
 # Temporal orders with variable dt (CFL-controlled, every dt halves with the CFL number).
 vofdem_convergence_test(fluid/bdf2_order PRM scenes/bdf_order.prm VARY "Fluid/Maximum CFL"
   VALUES "0.2 0.1 0.05 0.025" ORDERS "velocity_error_l2=2")

@@ -286,6 +286,12 @@ def main():
                 return
             numdiff(tables[0], tables[1], "-r 0 -a 0")
             sys.exit("restarted run differs from the unbroken run")
+        if args.restart_tolerances:
+            # a run that is not bitwise reproducible: its checkpoints need not be the same bytes
+            print("restart after step %d: %d rows identical (checkpoints not compared: the "
+                  "test accepts %s)" % (args.split_step, ta.count("\n") - 1,
+                                        args.restart_tolerances))
+            return
         # statistics.csv prints 15 significant digits, so equal tables can hide a difference
         # in the last two bits of a double. The newest checkpoint of each run (the same step
         # in both) holds the whole state in binary: it must be the same bytes.
