@@ -10,6 +10,8 @@
 
 namespace vofdem
 {
+  using dealii::ParameterHandler;
+
   void
   declare_function(dealii::ParameterHandler &prm,
                    const std::string        &default_expression,

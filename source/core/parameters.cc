@@ -6,6 +6,8 @@
 
 namespace vofdem
 {
+  using dealii::ParameterHandler;
+
   using dealii::Patterns::Bool;
   using dealii::Patterns::Double;
   using dealii::Patterns::Integer;

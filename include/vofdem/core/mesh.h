@@ -75,11 +75,11 @@ namespace vofdem
 
     /** Declarations with the defaults of a `dim`-dimensional scene. */
     static void
-    declare_parameters(ParameterHandler &prm, const unsigned int dim);
+    declare_parameters(dealii::ParameterHandler &prm, const unsigned int dim);
 
     /** Parse and check everything that can be checked before the mesh exists. */
     void
-    parse_parameters(ParameterHandler &prm, const unsigned int dim);
+    parse_parameters(dealii::ParameterHandler &prm, const unsigned int dim);
 
     /** Default names of the generator, then the overrides of `Boundary names`. */
     BoundaryInfo

@@ -9,8 +9,6 @@
 
 namespace vofdem
 {
-  using dealii::ParameterHandler;
-
   /** `subsection Simulation control`. */
   struct SimulationControlParameters
   {
@@ -28,9 +26,9 @@ namespace vofdem
     unsigned int progress_every = 0;
 
     static void
-    declare_parameters(ParameterHandler &prm);
+    declare_parameters(dealii::ParameterHandler &prm);
     void
-    parse_parameters(ParameterHandler &prm);
+    parse_parameters(dealii::ParameterHandler &prm);
   };
 
   /** `subsection Output`. */
@@ -44,9 +42,9 @@ namespace vofdem
     bool         write_particles = true;
 
     static void
-    declare_parameters(ParameterHandler &prm);
+    declare_parameters(dealii::ParameterHandler &prm);
     void
-    parse_parameters(ParameterHandler &prm);
+    parse_parameters(dealii::ParameterHandler &prm);
   };
 
   /** `subsection Checkpoint`. */
@@ -58,9 +56,9 @@ namespace vofdem
     bool         resume       = false;
 
     static void
-    declare_parameters(ParameterHandler &prm);
+    declare_parameters(dealii::ParameterHandler &prm);
     void
-    parse_parameters(ParameterHandler &prm);
+    parse_parameters(dealii::ParameterHandler &prm);
   };
 
   /**
@@ -69,19 +67,19 @@ namespace vofdem
    */
   template <int dim>
   dealii::Point<dim>
-  get_point(ParameterHandler &prm, const std::string &entry, const std::string &where);
+  get_point(dealii::ParameterHandler &prm, const std::string &entry, const std::string &where);
 
   /** The `Enabled` entry of the top-level subsection `subsection` (a physics switch). */
   bool
-  subsection_enabled(ParameterHandler &prm, const std::string &subsection);
+  subsection_enabled(dealii::ParameterHandler &prm, const std::string &subsection);
 
   /** prm.get_double(entry), which must be > 0; `where` names the subsection path. */
   double
-  get_positive(ParameterHandler &prm, const std::string &entry, const std::string &where);
+  get_positive(dealii::ParameterHandler &prm, const std::string &entry, const std::string &where);
 
   /** Read a comma-separated list of numbers of any length. */
   std::vector<double>
-  get_double_list(ParameterHandler &prm, const std::string &entry);
+  get_double_list(dealii::ParameterHandler &prm, const std::string &entry);
 
   /** A comma-separated list of numbers of any length; `entry` names it in the message. */
   std::vector<double>
@@ -92,7 +90,7 @@ namespace vofdem
    * subsection (`where` names it): a point on each and its unit normal.
    */
   std::vector<std::pair<dealii::Point<3>, dealii::Tensor<1, 3>>>
-  get_planes(ParameterHandler &prm, const std::string &entry, const std::string &where);
+  get_planes(dealii::ParameterHandler &prm, const std::string &entry, const std::string &where);
 
   /** Split "a, b; c" at `separator` and trim white space; empty items are dropped. */
   std::vector<std::string>

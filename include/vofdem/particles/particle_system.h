@@ -252,6 +252,13 @@ namespace vofdem
       return pour_rate > 0 && n_poured < region_count;
     }
 
+    /** `Diameter` of `subsection Particles` (m). */
+    double
+    nominal_diameter() const
+    {
+      return diameter;
+    }
+
     /** The largest diameter the scene inserts (the DEM's neighbour reach and dt checks). */
     double
     largest_diameter() const
