@@ -1,0 +1,147 @@
+// VoidFraction<dim>: the exchange with the fluid, R_pf spread by the kernels and the
+// CouplingCoefficients (alpha_f, its rate, K and K <u_p>) fed to the fluid's assembly.
+
+#include <deal.II/fe/fe_values.h>
+
+#include <vofdem/core/section_timer.h>
+#include <vofdem/fluid/fluid_solver.h>
+#include <vofdem/particles/particle_system.h>
+
+#include "void_fraction_data.h"
+
+namespace vofdem
+{
+  using namespace dealii;
+  using namespace Coupling::internal;
+
+  namespace
+  {
+    /** alpha_f, its rate and the exchange for the fluid, at its quadrature points. */
+    template <int dim, typename DataType>
+    class CouplingCoefficients : public CoefficientSource<dim>
+    {
+    public:
+      CouplingCoefficients(const SimulationContext<dim> &context, const DataType &data)
+          : context(context)
+          , data(data)
+      {}
+
+      void
+      fill(const unsigned int             active_cell_index,
+           const std::vector<Point<dim>> &points,
+           FluidCoefficients<dim>        &coefficients) const override
+      {
+        const auto                                          &d = data;
+        const typename DoFHandler<dim>::active_cell_iterator cell(
+          &context.triangulation,
+          d.cell_of_active[active_cell_index].first,
+          d.cell_of_active[active_cell_index].second,
+          &d.dof_handler);
+        std::vector<Point<dim>> unit(points.size());
+        for (unsigned int q = 0; q < points.size(); ++q)
+          unit[q] = context.mapping.transform_real_to_unit_cell(cell, points[q]);
+        const Quadrature<dim> quadrature(unit);
+        FEValues<dim>         fe_values(context.mapping,
+                                d.fe,
+                                quadrature,
+                                update_values | update_gradients);
+        fe_values.reinit(cell);
+        std::vector<double>         alpha(points.size()), alpha_old(points.size());
+        std::vector<Tensor<1, dim>> grad(points.size());
+        fe_values.get_function_values(d.fluid_fraction, alpha);
+        fe_values.get_function_gradients(d.fluid_fraction, grad);
+        const bool rate = d.time_of_old >= 0 && d.time_of_new > d.time_of_old;
+        if (rate)
+          fe_values.get_function_values(d.fluid_fraction_old, alpha_old);
+        std::vector<double>                  k(points.size());
+        std::array<std::vector<double>, dim> ku;
+        if (d.two_way)
+          {
+            fe_values.get_function_values(d.exchange, k);
+            for (unsigned int c = 0; c < dim; ++c)
+              {
+                ku[c].resize(points.size());
+                fe_values.get_function_values(d.exchange_velocity[c], ku[c]);
+              }
+          }
+        for (unsigned int q = 0; q < points.size(); ++q)
+          {
+            const bool clipped = alpha[q] < d.alpha_min;
+            coefficients.void_fraction[q] *= std::max(alpha[q], d.alpha_min);
+            if (!clipped)
+              coefficients.void_fraction_gradient[q] += grad[q];
+            if (rate)
+              coefficients.void_fraction_rate[q] +=
+                (std::max(alpha[q], d.alpha_min) - std::max(alpha_old[q], d.alpha_min)) /
+                (d.time_of_new - d.time_of_old);
+            if (d.two_way && k[q] > 0)
+              {
+                // K_pf and K_pf <u_p> are spread with the same kernels: <u_p> = their ratio.
+                coefficients.exchange_coefficient[q] += k[q];
+                for (unsigned int c = 0; c < dim; ++c)
+                  coefficients.particle_velocity[q][c] += ku[c][q] / k[q];
+              }
+          }
+      }
+
+    private:
+      const SimulationContext<dim> context;
+      const DataType              &data;
+    };
+  } // namespace
+
+
+
+  template <int dim>
+  void
+  VoidFraction<dim>::attach_fluid(FluidSolver<dim> &fluid)
+  {
+    data->fluid = &fluid;
+    fluid.add_coefficient_source(std::make_shared<CouplingCoefficients<dim, Data>>(context, *data));
+  }
+
+
+
+  template <int dim>
+  void
+  VoidFraction<dim>::spread_exchange()
+  {
+    // K_pf = sum of gamma_p b_i and K_pf <u_p> for the fluid step that follows, where the
+    // grains are now and with their velocities now; gamma_p is that of their last force
+    // computation (explicit in the coupling, as the force on the grain is).
+    auto &d = *data;
+    if (d.fluid == nullptr || !d.two_way)
+      return;
+    SectionTimer::Scope scope(context.timer, "coupling: exchange");
+    const auto         &handler  = particles->handler();
+    const unsigned int  velocity = particles->velocity_slot();
+    unsigned int        g        = 0; // grain, in the order of compute()
+    for (const auto &cell : context.triangulation.active_cell_iterators())
+      {
+        if (!cell->is_locally_owned() || handler.n_particles_in_cell(cell) == 0)
+          continue;
+        for (const auto &particle : handler.particles_in_cell(cell))
+          {
+            const auto     props = particle.get_properties();
+            Tensor<1, dim> up;
+            for (unsigned int c = 0; c < dim; ++c)
+              up[c] = props[velocity + c];
+            d.accumulate_exchange(g, props[d.exchange_coefficient_slot], up);
+            ++g;
+          }
+      }
+    AssertDimension(g + 1, d.grain_offset.size());
+    d.assemble_exchange();
+  }
+
+
+
+  template void
+  VoidFraction<2>::attach_fluid(FluidSolver<2> &);
+  template void
+  VoidFraction<3>::attach_fluid(FluidSolver<3> &);
+  template void
+  VoidFraction<2>::spread_exchange();
+  template void
+  VoidFraction<3>::spread_exchange();
+} // namespace vofdem

@@ -1,0 +1,179 @@
+// VoidFraction<dim>: the coupling's statistics, the forces on the grains and the bed
+// statistics (solid fraction, bed height, the slab of `Measurement slab`).
+
+#include <deal.II/base/mpi.h>
+
+#include <vofdem/core/exact_sum.h>
+#include <vofdem/core/statistics.h>
+#include <vofdem/dem/dem_solver.h>
+#include <vofdem/particles/particle_system.h>
+
+#include "void_fraction_data.h"
+#include <cmath>
+#include <iomanip>
+#include <set>
+#include <sstream>
+
+namespace vofdem
+{
+  using namespace dealii;
+  using namespace Coupling::internal;
+
+  template <int dim>
+  void
+  VoidFraction<dim>::add_statistics(Statistics &statistics)
+  {
+    auto             &d = *data;
+    const QGauss<dim> quadrature(2);
+    FEValues<dim> fe_values(context.mapping, d.fe, quadrature, update_values | update_JxW_values);
+    std::vector<double>   values(quadrature.size());
+    std::vector<ExactSum> sums(3); // solid volume, grain volume, volume clipped
+    double                minimum = 1;
+    for (const auto &cell : d.dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          fe_values.get_function_values(d.fluid_fraction, values);
+          for (unsigned int q = 0; q < quadrature.size(); ++q)
+            {
+              sums[0] += (1 - values[q]) * fe_values.JxW(q);
+              sums[2] += std::max(d.alpha_min - values[q], 0.) * fe_values.JxW(q);
+              minimum = std::min(minimum, values[q]);
+            }
+        }
+    sums.resize(4); // and the sums of the grains' heights above the bed bottom and their count
+    for (const auto &particle : particles->handler())
+      {
+        const double dp = particle.get_properties()[particles->diameter_slot()];
+        sums[1] += dim == 3 ? M_PI * dp * dp * dp / 6 : M_PI * dp * dp / 4;
+        sums[3] += d.up * particle.get_location() - d.bed_floor;
+      }
+    ExactSum::reduce(sums, context.mpi_communicator);
+    const double solid = sums[0].value(), grains = sums[1].value();
+    const double n_grains = particles->handler().n_global_particles();
+    // A bed of uniform density from the bottom to H has its grain centres at H/2 on average.
+    const double height = n_grains > 0 ? 2 * sums[3].value() / n_grains : 0.;
+    statistics.add("bed_height", height);
+    statistics.add("bed_void_fraction", height > 0 ? 1 - grains / (d.cross_section * height) : 1.);
+    if (d.slab.size() == 2)
+      {
+        // The slab: the grains whose centres lie in it, its volume and, with the fluid,
+        // the integral of -dp*/dz (from the quadrature points inside it: exact when z1 and
+        // z2 lie on cell faces).
+        std::vector<ExactSum> slab(3);
+        for (const auto &particle : particles->handler())
+          {
+            const double z = d.up * particle.get_location();
+            if (z >= d.slab[0] && z < d.slab[1])
+              {
+                const double dp = particle.get_properties()[particles->diameter_slot()];
+                slab[0] += dim == 3 ? M_PI * dp * dp * dp / 6 : M_PI * dp * dp / 4;
+              }
+          }
+        if (d.fluid != nullptr)
+          {
+            const auto                      &fluid_dofs = d.fluid->get_dof_handler();
+            const QGauss<dim>                q(fluid_dofs.get_fe().degree + 1);
+            FEValues<dim>                    fv(context.mapping,
+                             fluid_dofs.get_fe(),
+                             q,
+                             update_gradients | update_quadrature_points | update_JxW_values);
+            std::vector<Tensor<1, dim>>      grad_p(q.size());
+            const FEValuesExtractors::Scalar pressure(dim);
+            for (const auto &cell : fluid_dofs.active_cell_iterators())
+              if (cell->is_locally_owned())
+                {
+                  fv.reinit(cell);
+                  fv[pressure].get_function_gradients(d.fluid->get_solution(), grad_p);
+                  for (unsigned int k = 0; k < q.size(); ++k)
+                    {
+                      const double z = d.up * fv.quadrature_point(k);
+                      if (z >= d.slab[0] && z <= d.slab[1])
+                        {
+                          slab[1] += fv.JxW(k);
+                          slab[2] += -(d.up * grad_p[k]) * fv.JxW(k);
+                        }
+                    }
+                }
+          }
+        ExactSum::reduce(slab, context.mpi_communicator);
+        const double volume =
+          d.fluid != nullptr ? slab[1].value() : d.cross_section * (d.slab[1] - d.slab[0]);
+        statistics.add("slab_void_fraction", 1 - slab[0].value() / volume);
+        if (d.fluid != nullptr)
+          statistics.add("slab_pressure_gradient", slab[2].value() / volume);
+      }
+    statistics.add("grain_volume", grains);
+    statistics.add("solid_volume", solid);
+    statistics.add("void_fraction_conservation_error",
+                   grains > 0 ? std::abs(solid - grains) / grains : std::abs(solid));
+    statistics.add("void_fraction_min", Utilities::MPI::min(minimum, context.mpi_communicator));
+    statistics.add("void_fraction_clipped_volume", sums[2].value());
+    if (d.fluid != nullptr)
+      {
+        // The sums of the models by their columns (drag, exchange, pressure, viscous,
+        // lift: the first four always, for scripts; lift with a lift model).
+        const auto column_of = [&](const std::string &column) -> int {
+          if (column == "total_drag_force")
+            return 0;
+          if (column == "total_pressure_force")
+            return 2;
+          if (column == "total_viscous_force")
+            return 3;
+          if (column == "total_lift_force")
+            return 4;
+          return -1;
+        };
+        std::vector<ExactSum> forces(5 * dim);
+        bool                  has_lift = false;
+        for (unsigned int c = 0; c < dim; ++c)
+          forces[dim + c] += d.exchange_sum[c];
+        for (unsigned int m = 0; m < d.forces.size(); ++m)
+          {
+            const int column = column_of(d.forces[m]->statistics_column());
+            has_lift         = has_lift || column == 4;
+            if (column >= 0)
+              for (unsigned int c = 0; c < dim; ++c)
+                forces[column * dim + c] += d.force_sums[m][c];
+          }
+        ExactSum::reduce(forces, context.mpi_communicator);
+        Tensor<1, dim> drag, exchange;
+        for (unsigned int c = 0; c < dim; ++c)
+          {
+            drag[c]     = forces[c].value();
+            exchange[c] = forces[dim + c].value();
+          }
+        // Newton's third law: the drag on the grains and the exchange's reaction on the
+        // fluid (R_pf = K (<u_p> - u), at the solution the forces used) cancel to round-off
+        // with the filtered u_f, up to the difference of the two velocities otherwise.
+        statistics.add("total_drag_force", drag.norm());
+        Tensor<1, dim> pressure_force, viscous_force;
+        for (unsigned int c = 0; c < dim; ++c)
+          {
+            pressure_force[c] = forces[2 * dim + c].value();
+            viscous_force[c]  = forces[3 * dim + c].value();
+          }
+        statistics.add("total_pressure_force", pressure_force.norm());
+        statistics.add("total_viscous_force", viscous_force.norm());
+        if (has_lift)
+          {
+            Tensor<1, dim> lift_force;
+            for (unsigned int c = 0; c < dim; ++c)
+              lift_force[c] = forces[4 * dim + c].value();
+            statistics.add("total_lift_force", lift_force.norm());
+          }
+        // V_p (-grad p + div tau) summed: the force of the fluid's stress without the drag
+        // (zero in steady parallel flow, where the two balance).
+        statistics.add("total_stress_force", (pressure_force + viscous_force).norm());
+        statistics.add("momentum_balance_error",
+                       drag.norm() > 0 ? (drag - exchange).norm() / drag.norm() : 0.);
+      }
+  }
+
+
+
+  template void
+  VoidFraction<2>::add_statistics(Statistics &);
+  template void
+  VoidFraction<3>::add_statistics(Statistics &);
+} // namespace vofdem
