@@ -11,6 +11,7 @@
 #include <deal.II/numerics/data_out.h>
 
 #include <vofdem/core/input_error.h>
+#include <vofdem/core/parameters.h>
 #include <vofdem/core/physics_registry.h>
 #include <vofdem/dem/dem_solver.h>
 #include <vofdem/fluid/fluid_solver.h>

@@ -8,6 +8,8 @@
 #include <deal.II/fe/fe_values_extractors.h>
 #include <deal.II/fe/mapping.h>
 
+#include <deal.II/lac/trilinos_vector.h>
+
 #include <vofdem/core/section_timer.h>
 #include <vofdem/dem/dem_solver.h>
 #include <vofdem/fluid/fluid_solver.h>

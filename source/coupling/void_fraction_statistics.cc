@@ -2,10 +2,18 @@
 // statistics (solid fraction, bed height, the slab of `Measurement slab`).
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/fe_values_extractors.h>
+#include <deal.II/fe/mapping.h>
+
+#include <deal.II/lac/trilinos_vector.h>
 
 #include <vofdem/core/exact_sum.h>
 #include <vofdem/core/statistics.h>
 #include <vofdem/dem/dem_solver.h>
+#include <vofdem/fluid/fluid_solver.h>
 #include <vofdem/particles/particle_system.h>
 
 #include "void_fraction_data.h"

@@ -6,6 +6,7 @@
 #include <deal.II/particles/particle_handler.h>
 
 #include <vofdem/core/input_error.h>
+#include <vofdem/core/parameters.h>
 #include <vofdem/core/physics_registry.h>
 #include <vofdem/particles/particle_system.h>
 

@@ -7,6 +7,7 @@
 
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/mesh.h>
+#include <vofdem/particles/particle_system.h>
 
 #include "dem_solver_tools.h"
 #include <cmath>
