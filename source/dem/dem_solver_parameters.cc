@@ -241,16 +241,14 @@ namespace vofdem
 
     // dt against the contact time of two grains of the insertion diameter
     // (set_initial_conditions() checks the inserted grains again).
-    prm.enter_subsection("Particles");
     for (const auto &mp : pairs_table)
       check_time_step(law,
                       mp,
                       material.density,
-                      prm.get_double("Diameter"),
+                      particles.nominal_diameter(),
                       time_step,
                       contact_fraction,
                       "grains of `Diameter`");
-    prm.leave_subsection();
 
     find_walls();
   }
