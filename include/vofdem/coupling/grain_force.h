@@ -126,6 +126,27 @@ namespace vofdem
     }
   };
 
+  /** A drag model from a law gamma(eps, |u_f - u_p|, d, rho, mu) of drag_laws.h. */
+  template <int dim, double (*law)(double, double, double, double, double)>
+  class DragLaw : public DragModel<dim>
+  {
+  public:
+    static void
+    declare_parameters(dealii::ParameterHandler &)
+    {}
+
+    void
+    drag_coefficients(const FluidAtGrains<dim> &fluid, const GrainBatch<dim> &b) const override
+    {
+      for (unsigned int k = 0; k < b.n; ++k)
+        b.drag_coefficient[k] = law(b.void_fraction[k],
+                                    (b.fluid_velocity[k] - b.velocity[k]).norm(),
+                                    b.diameter[k],
+                                    fluid.density,
+                                    fluid.viscosity);
+    }
+  };
+
   /** A lift force (seed eqs. 12-13): `Lift model` selects one (`none` by default). */
   template <int dim>
   class LiftModel : public GrainForce<dim>

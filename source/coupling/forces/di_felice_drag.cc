@@ -5,24 +5,8 @@
 namespace vofdem
 {
   template <int dim>
-  class DiFeliceDrag : public DragModel<dim>
-  {
-  public:
-    static void
-    declare_parameters(dealii::ParameterHandler &)
-    {}
-
-    void
-    drag_coefficients(const FluidAtGrains<dim> &fluid, const GrainBatch<dim> &b) const override
-    {
-      for (unsigned int k = 0; k < b.n; ++k)
-        b.drag_coefficient[k] = Drag::di_felice(b.void_fraction[k],
-                                                (b.fluid_velocity[k] - b.velocity[k]).norm(),
-                                                b.diameter[k],
-                                                fluid.density,
-                                                fluid.viscosity);
-    }
-  };
+  class DiFeliceDrag : public DragLaw<dim, &Drag::di_felice>
+  {};
 } // namespace vofdem
 
 VOFDEM_REGISTER_MODEL(vofdem::DragModel,

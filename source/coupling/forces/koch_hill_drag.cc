@@ -5,24 +5,8 @@
 namespace vofdem
 {
   template <int dim>
-  class KochHillDrag : public DragModel<dim>
-  {
-  public:
-    static void
-    declare_parameters(dealii::ParameterHandler &)
-    {}
-
-    void
-    drag_coefficients(const FluidAtGrains<dim> &fluid, const GrainBatch<dim> &b) const override
-    {
-      for (unsigned int k = 0; k < b.n; ++k)
-        b.drag_coefficient[k] = Drag::koch_hill(b.void_fraction[k],
-                                                (b.fluid_velocity[k] - b.velocity[k]).norm(),
-                                                b.diameter[k],
-                                                fluid.density,
-                                                fluid.viscosity);
-    }
-  };
+  class KochHillDrag : public DragLaw<dim, &Drag::koch_hill>
+  {};
 } // namespace vofdem
 
 VOFDEM_REGISTER_MODEL(vofdem::DragModel,
