@@ -71,3 +71,6 @@ vofdem_error_test(bad_input/load_balancing_negative_imbalance PRM bad_input/load
 vofdem_error_test(bad_input/load_balancing_negative_contact_weight PRM bad_input/load_balancing_negative_contact_weight.prm MESSAGE "entry named Contact weight does not match" )
 vofdem_error_test(bad_input/fluid_weak_no_slip_penalty_zero PRM bad_input/fluid_weak_no_slip_penalty_zero.prm MESSAGE "`Weak no-slip penalty`" "must be > 0")
 vofdem_error_test(bad_input/fluid_force_on_weak_no_slip PRM bad_input/fluid_force_on_weak_no_slip.prm MESSAGE "`Boundary = top`" "subsection Forces" "Fluid = no-slip")
+# The coupling's force models: a name no model is registered under is refused with the allowed ones.
+vofdem_error_test(bad_input/coupling_unknown_force PRM bad_input/coupling_unknown_force.prm MESSAGE "entry named Forces" "pressure gradient|virtual mass|viscous")
+vofdem_error_test(bad_input/coupling_unknown_lift PRM bad_input/coupling_unknown_lift.prm MESSAGE "entry named Lift model" "none|constant")
