@@ -98,20 +98,8 @@ namespace vofdem
       return 0.5 * rho * cd * 0.25 * M_PI * d * d * eps * eps * slip * std::pow(eps, -chi);
     }
 
-    /** A drag law by its prm name (`koch-hill`, `schiller-naumann`, `di-felice`). */
+    /** A drag law: gamma(eps, |u_f - u_p|, d, rho, mu). */
     using Law = double (*)(double, double, double, double, double);
-
-    inline Law
-    by_name(const std::string &name)
-    {
-      if (name == "koch-hill")
-        return &koch_hill;
-      if (name == "schiller-naumann")
-        return &schiller_naumann;
-      if (name == "di-felice")
-        return &di_felice;
-      return nullptr;
-    }
 
     /**
      * Terminal velocity of a single grain (density rho_p) settling under gravity g in fluid at
