@@ -34,6 +34,14 @@ add_library(vofdem_lib SHARED ${VOFDEM_SOURCES})
 set_target_properties(vofdem_lib PROPERTIES OUTPUT_NAME vofdem)
 target_include_directories(vofdem_lib PUBLIC ${CMAKE_SOURCE_DIR}/include)
 deal_ii_setup_target(vofdem_lib)
+# The DEM's files are compiled as one translation unit (CMake's unity build of one group):
+# the per-grain loops of step(), the contacts, the ghost exchange and the move prediction
+# inline one another as they did when they were one file (the split cost 10-17 % of the
+# DEM's run time as separate units; doc/benchmarks.md). The files stay one responsibility
+# each; the dem_solver*.cc must not define file-local names that clash.
+file(GLOB VOFDEM_DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/source/dem/dem_solver*.cc)
+set_source_files_properties(${VOFDEM_DEM_SOURCES} PROPERTIES UNITY_GROUP dem)
+set_target_properties(vofdem_lib PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
 
 add_executable(vofdem ${CMAKE_SOURCE_DIR}/source/main.cc)
 target_link_libraries(vofdem vofdem_lib)

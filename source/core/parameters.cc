@@ -2,6 +2,8 @@
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/parameters.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 namespace vofdem
@@ -252,23 +254,30 @@ namespace vofdem
 
 
 
+  bool
+  parse_number(const std::string &text, double &value)
+  {
+    const std::string trimmed = trim(text);
+    if (trimmed.empty())
+      return false;
+    char        *end    = nullptr;
+    const double number = std::strtod(trimmed.c_str(), &end);
+    if (end != trimmed.c_str() + trimmed.size() || !std::isfinite(number))
+      return false;
+    value = number;
+    return true;
+  }
+
+
+
   std::vector<double>
   parse_double_list(const std::string &text, const std::string &entry)
   {
     std::vector<double> result;
     for (const auto &item : split_and_trim(text, ','))
       {
-        std::size_t used = 0;
-        double      value;
-        try
-          {
-            value = std::stod(item, &used);
-          }
-        catch (...)
-          {
-            used = 0;
-          }
-        check_input(used == item.size(), "`" + entry + "`: '" + item + "' is not a number");
+        double value = 0;
+        check_input(parse_number(item, value), "`" + entry + "`: '" + item + "' is not a number");
         result.push_back(value);
       }
     return result;

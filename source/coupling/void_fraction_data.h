@@ -18,6 +18,7 @@
 #include <deal.II/lac/la_parallel_vector.h>
 #include <deal.II/lac/vector.h>
 
+#include <vofdem/core/lumped_projection.h>
 #include <vofdem/coupling/grain_force.h>
 #include <vofdem/coupling/void_fraction.h>
 
@@ -99,18 +100,11 @@ namespace vofdem
         }
     }
 
-    /** The end of a lumped projection onto the Q1 field: sum the assembled integrals over
-        the ranks, divide by the lumped mass, fill the hanging nodes and the ghosts. */
+    /** The end of a lumped projection onto the Q1 field (lumped_projection.h). */
     void
     finish_projection(dealii::LinearAlgebra::distributed::Vector<double> &v) const
     {
-      v.compress(dealii::VectorOperation::add);
-      for (const auto i : v.locally_owned_elements())
-        if (!constraints.is_constrained(i))
-          v[i] /= lumped_mass[i];
-      v.update_ghost_values();
-      constraints.distribute(v);
-      v.update_ghost_values();
+      finish_lumped_projection(v, lumped_mass, constraints);
     }
 
     dealii::FE_Q<dim>                                  fe;

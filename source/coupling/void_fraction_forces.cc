@@ -13,6 +13,7 @@
 #include <vofdem/core/section_timer.h>
 #include <vofdem/dem/dem_solver.h>
 #include <vofdem/fluid/fluid_solver.h>
+#include <vofdem/particles/grain_geometry.h>
 #include <vofdem/particles/particle_system.h>
 
 #include "void_fraction_data.h"
@@ -178,7 +179,7 @@ namespace vofdem
             auto         props = particle.get_properties();
             const double dp    = props[diameter];
             b.diameter[k]      = dp;
-            b.volume[k]        = dim == 3 ? M_PI * dp * dp * dp / 6 : M_PI * dp * dp / 4;
+            b.volume[k]        = grain::coupled_volume<dim>(dp);
             for (unsigned int c = 0; c < dim; ++c)
               b.velocity[k][c] = props[velocity + c];
             b.properties[k] = props.data();

@@ -12,9 +12,11 @@
 #include <deal.II/fe/mapping.h>
 
 #include <vofdem/core/input_error.h>
+#include <vofdem/core/lumped_projection.h>
 #include <vofdem/core/section_timer.h>
 #include <vofdem/dem/dem_solver.h>
 #include <vofdem/fluid/fluid_solver.h>
+#include <vofdem/particles/grain_geometry.h>
 #include <vofdem/particles/particle_system.h>
 
 #include "void_fraction_data.h"
@@ -177,23 +179,7 @@ namespace vofdem
     for (const auto &cell : context.triangulation.active_cell_iterators())
       d.cell_of_active[cell->active_cell_index()] = {cell->level(), cell->index()};
 
-    // The lumped mass: the integral of each (constrained) shape function.
-    const QGauss<dim> quadrature(2);
-    FEValues<dim>  fe_values(context.mapping, d.fe, quadrature, update_values | update_JxW_values);
-    Vector<double> local(d.fe.n_dofs_per_cell());
-    std::vector<types::global_dof_index> dofs(d.fe.n_dofs_per_cell());
-    for (const auto &cell : d.dof_handler.active_cell_iterators())
-      if (cell->is_locally_owned())
-        {
-          fe_values.reinit(cell);
-          local = 0;
-          for (unsigned int q = 0; q < quadrature.size(); ++q)
-            for (unsigned int i = 0; i < local.size(); ++i)
-              local[i] += fe_values.shape_value(i, q) * fe_values.JxW(q);
-          cell->get_dof_indices(dofs);
-          d.constraints.distribute_local_to_global(local, dofs, d.lumped_mass);
-        }
-    d.lumped_mass.compress(VectorOperation::add);
+    compute_lumped_mass(d.dof_handler, context.mapping, d.constraints, d.lumped_mass);
     d.cache.mark_for_update();
 
     const QGauss<dim>  q4(4);
@@ -368,10 +354,9 @@ namespace vofdem
         d.kernel.resize(near.size() * n_q);
         for (const auto &particle : handler.particles_in_cell(tria_cell))
           {
-            const Point<dim> x  = particle.get_location();
-            const double     dp = particle.get_properties()[diameter];
-            const double     volume =
-              dim == 3 ? M_PI * dp * dp * dp / 6 : M_PI * dp * dp / 4; // per unit depth in 2D
+            const Point<dim> x      = particle.get_location();
+            const double     dp     = particle.get_properties()[diameter];
+            const double     volume = grain::coupled_volume<dim>(dp);
             // The kernel at the points of the cells it reaches (inside the domain and in
             // front of the DEM's planes), and its integral.
             double total = 0;

@@ -14,6 +14,7 @@
 #include <vofdem/core/statistics.h>
 #include <vofdem/dem/dem_solver.h>
 #include <vofdem/fluid/fluid_solver.h>
+#include <vofdem/particles/grain_geometry.h>
 #include <vofdem/particles/particle_system.h>
 
 #include "void_fraction_data.h"
@@ -53,7 +54,7 @@ namespace vofdem
     for (const auto &particle : particles->handler())
       {
         const double dp = particle.get_properties()[particles->diameter_slot()];
-        sums[1] += dim == 3 ? M_PI * dp * dp * dp / 6 : M_PI * dp * dp / 4;
+        sums[1] += grain::coupled_volume<dim>(dp);
         sums[3] += d.up * particle.get_location() - d.bed_floor;
       }
     ExactSum::reduce(sums, context.mpi_communicator);
@@ -75,7 +76,7 @@ namespace vofdem
             if (z >= d.slab[0] && z < d.slab[1])
               {
                 const double dp = particle.get_properties()[particles->diameter_slot()];
-                slab[0] += dim == 3 ? M_PI * dp * dp * dp / 6 : M_PI * dp * dp / 4;
+                slab[0] += grain::coupled_volume<dim>(dp);
               }
           }
         if (d.fluid != nullptr)

@@ -5,6 +5,7 @@
 
 #include <vofdem/particles/particle_system.h>
 
+#include "dem_solver_inline.h"
 #include "dem_solver_tools.h"
 #include <map>
 #include <string>
@@ -133,23 +134,6 @@ namespace vofdem
 
 
   template <int dim>
-  inline DEM::Vector3
-  DEMSolver<dim>::next_location(const unsigned int k, const double *props, Vector3 &v) const
-  {
-    // step()'s first half kick and drift, in its operations (so in its bits)
-    const double h = half_kick(k, props, dt_step);
-    Vector3      x = to3<dim>(*location_of[k]);
-    for (unsigned int c = 0; c < 3; ++c)
-      {
-        v[c] = props[velocity + c] + h * props[force + c];
-        x[c] += dt_step * v[c];
-      }
-    return x;
-  }
-
-
-
-  template <int dim>
   void
   DEMSolver<dim>::check_early_ghost_state() const
   {
@@ -262,10 +246,6 @@ namespace vofdem
   DEMSolver<2>::pack_next_ghost_values(const unsigned int, double *) const;
   template void
   DEMSolver<3>::pack_next_ghost_values(const unsigned int, double *) const;
-  template DEM::Vector3
-  DEMSolver<2>::next_location(const unsigned int, const double *, DEM::Vector3 &) const;
-  template DEM::Vector3
-  DEMSolver<3>::next_location(const unsigned int, const double *, DEM::Vector3 &) const;
   template void
   DEMSolver<2>::check_early_ghost_state() const;
   template void

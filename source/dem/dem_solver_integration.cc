@@ -6,8 +6,10 @@
 #include <deal.II/particles/particle_handler.h>
 
 #include <vofdem/core/section_timer.h>
+#include <vofdem/particles/grain_geometry.h>
 #include <vofdem/particles/particle_system.h>
 
+#include "dem_solver_inline.h"
 #include "dem_solver_tools.h"
 #include <algorithm>
 #include <cmath>
@@ -17,32 +19,6 @@ namespace vofdem
   using namespace dealii;
   using namespace DEM::internal;
   using DEM::Vector3;
-
-  template <int dim>
-  inline double
-  DEMSolver<dim>::half_spin_kick(const unsigned int k, const double dt) const
-  {
-    // dt / 2I of a solid sphere, I = m d^2 / 10 (m_ and r_ from the last rebuild)
-    const double m = m_[k];
-    const double d = 2 * r_[k];
-    const double I = 0.1 * m * d * d;
-    return 0.5 * dt / I;
-  }
-
-
-
-  template <int dim>
-  inline double
-  DEMSolver<dim>::half_kick(const unsigned int k, const double *props, const double dt) const
-  {
-    // with the coupling's virtual mass, the fluid carried along adds to the inertia
-    const double m = m_[k];
-    const double m_translation =
-      added_mass != numbers::invalid_unsigned_int ? m + props[added_mass] : m;
-    return 0.5 * dt / m_translation;
-  }
-
-
 
   template <int dim>
   void
@@ -168,14 +144,6 @@ namespace vofdem
 
 
 
-  template double
-  DEMSolver<2>::half_spin_kick(unsigned int, double) const;
-  template double
-  DEMSolver<3>::half_spin_kick(unsigned int, double) const;
-  template double
-  DEMSolver<2>::half_kick(unsigned int, const double *, double) const;
-  template double
-  DEMSolver<3>::half_kick(unsigned int, const double *, double) const;
   template void
   DEMSolver<2>::step(const double);
   template void

@@ -8,6 +8,7 @@
 #include <deal.II/particles/particle_handler.h>
 
 #include <vofdem/core/section_timer.h>
+#include <vofdem/particles/grain_geometry.h>
 #include <vofdem/particles/particle_system.h>
 
 #include <boost/archive/text_iarchive.hpp>
@@ -142,7 +143,7 @@ namespace vofdem
         {
           const double *props = properties_of[k];
           r_[k]               = 0.5 * props[diameter];
-          m_[k]               = rho * M_PI * 8 * r_[k] * r_[k] * r_[k] / 6;
+          m_[k]               = grain::sphere_mass(rho, 2 * r_[k]);
           mat_[k]             = static_cast<unsigned int>(props[material_slot]);
           d_max               = std::max(d_max, props[diameter]);
         }

@@ -138,9 +138,8 @@ namespace vofdem
       std::vector<double> values;
       for (const auto &text : split_and_trim(prm.get(name), ','))
         {
-          char        *end = nullptr;
-          const double v   = std::strtod(text.c_str(), &end);
-          check_input(!text.empty() && *end == '\0',
+          double v = 0;
+          check_input(parse_number(text, v),
                       "`" + name + "` in `" + where + "`: '" + text + "' is not a number.");
           values.push_back(v);
         }

@@ -4,8 +4,10 @@
 #include <deal.II/particles/particle_handler.h>
 
 #include <vofdem/core/statistics.h>
+#include <vofdem/particles/grain_geometry.h>
 #include <vofdem/particles/particle_system.h>
 
+#include "dem_solver_inline.h"
 #include "dem_solver_tools.h"
 #include <algorithm>
 
@@ -51,13 +53,13 @@ namespace vofdem
         double        v2    = 0;
         for (unsigned int c = 0; c < dim; ++c)
           v2 += props[velocity + c] * props[velocity + c];
-        const double mass   = rho_p * numbers::PI * d * d * d / 6.;
+        const double mass   = grain::sphere_mass(rho_p, d);
         set[0][k]           = 0.5 * mass * v2;
         const Point<dim> &x = *location_of[k];
         for (unsigned int c = 0; c < dim; ++c)
           set[1 + c][k] = x[c];
         const Vector3 w = slot(props, omega);
-        const double  I = 0.1 * rho * M_PI * d * d * d / 6 * d * d;
+        const double  I = grain::sphere_moment_of_inertia(grain::sphere_mass(rho, d), d);
         e_rot[k]        = 0.5 * I * (w * w);
         for (unsigned int c = 0; c < 3; ++c)
           set[1 + dim + 1 + c][k] = props[velocity + c];

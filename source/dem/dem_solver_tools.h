@@ -8,6 +8,7 @@
 #include <vofdem/core/input_error.h>
 #include <vofdem/dem/contact_laws.h>
 #include <vofdem/dem/dem_solver.h>
+#include <vofdem/particles/grain_geometry.h>
 
 #include <algorithm>
 #include <array>
@@ -112,7 +113,7 @@ namespace vofdem
                       const double             fraction,
                       const std::string       &which)
       {
-        const double m = density * M_PI * d * d * d / 6;
+        const double m = grain::sphere_mass(density, d);
         const double tc =
           law == "hertz" ? DEM::HertzMindlin::contact_time(pair, d / 4, m / 2, pair.char_velocity) :
                            DEM::LinearSpringDashpot::contact_time(pair, d / 4, m / 2, 0.);

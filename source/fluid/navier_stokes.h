@@ -88,9 +88,8 @@ namespace vofdem
       if (parts.size() == n && !always_parse)
         for (const auto &part : parts)
           {
-            char        *end   = nullptr;
-            const double value = std::strtod(part.c_str(), &end);
-            if (part.empty() || *end != '\0')
+            double value = 0;
+            if (!parse_number(part, value))
               break;
             constant_values.push_back(value);
           }

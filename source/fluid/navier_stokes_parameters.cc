@@ -310,9 +310,7 @@ namespace vofdem
       }
     else
       {
-        char *end         = nullptr;
-        reference_density = std::strtod(rho_ref.c_str(), &end);
-        check_input(*end == '\0' && reference_density >= 0,
+        check_input(parse_number(rho_ref, reference_density) && reference_density >= 0,
                     "`Reference density` in `subsection Fluid` must be `auto` or a number "
                     ">= 0 (it is '" +
                       rho_ref + "').");

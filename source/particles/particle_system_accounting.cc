@@ -7,6 +7,7 @@
 #include <vofdem/core/mesh.h>
 #include <vofdem/core/section_timer.h>
 #include <vofdem/core/statistics.h>
+#include <vofdem/particles/grain_geometry.h>
 #include <vofdem/particles/particle_system.h>
 
 #include <sstream>
@@ -228,7 +229,7 @@ namespace vofdem
             double       v2    = 0;
             for (unsigned int c = 0; c < dim; ++c)
               v2 += props[velocity_index + c] * props[velocity_index + c];
-            const double mass = density * numbers::PI * d * d * d / 6.;
+            const double mass = grain::sphere_mass(density, d);
             energy.push_back(0.5 * mass * v2);
             const Point<dim> &x = particle.get_location();
             for (unsigned int c = 0; c < dim; ++c)

@@ -6,6 +6,7 @@
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/mesh.h>
 #include <vofdem/core/section_timer.h>
+#include <vofdem/particles/grain_geometry.h>
 #include <vofdem/particles/particle_system.h>
 
 #include "particle_system_section.h"
@@ -214,7 +215,7 @@ namespace vofdem
           {
             const double d = draw_diameter();
             diameters.push_back(d);
-            volume += dim == 3 ? M_PI * d * d * d / 6 : M_PI * d * d / 4;
+            volume += grain::coupled_volume<dim>(d);
           }
       }
 

@@ -191,17 +191,10 @@ namespace vofdem
             std::vector<double> x;
             for (const auto &c : split_and_trim(text, ','))
               {
-                std::size_t used = 0;
-                try
-                  {
-                    x.push_back(std::stod(c, &used));
-                  }
-                catch (...)
-                  {
-                    used = 0;
-                  }
-                check_input(used == c.size() && used > 0,
+                double value = 0;
+                check_input(parse_number(c, value),
                             "`Positions` in `" + where + "`: '" + c + "' is not a number.");
+                x.push_back(value);
               }
             check_input(x.size() == dim,
                         "`Positions` in `" + where + "`: '" + text + "' does not have " +

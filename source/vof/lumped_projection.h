@@ -8,6 +8,8 @@
 
 #include <deal.II/lac/vector.h>
 
+#include <vofdem/core/lumped_projection.h>
+
 #include <vector>
 
 namespace vofdem
@@ -46,11 +48,6 @@ namespace vofdem
           cell->get_dof_indices(indices);
           d.smooth_constraints.distribute_local_to_global(local, indices, result);
         }
-    result.compress(dealii::VectorOperation::add);
-    for (unsigned int i = 0; i < result.locally_owned_size(); ++i)
-      if (d.lumped_mass.local_element(i) > 0)
-        result.local_element(i) /= d.lumped_mass.local_element(i);
-    d.smooth_constraints.distribute(result);
-    result.update_ghost_values();
+    finish_lumped_projection(result, d.lumped_mass, d.smooth_constraints);
   }
 } // namespace vofdem

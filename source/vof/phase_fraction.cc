@@ -13,6 +13,7 @@
 #include <deal.II/numerics/data_out.h>
 
 #include <vofdem/core/input_error.h>
+#include <vofdem/core/lumped_projection.h>
 #include <vofdem/core/mesh.h>
 
 #include "phase_fraction_data.h"
@@ -234,26 +235,7 @@ namespace vofdem
         d.normal.resize(dim);
         for (auto &v : d.normal)
           v.reinit(d.smooth_owned, d.smooth_relevant, context.mpi_communicator);
-        // the lumped mass: int phi_i
-        const QGauss<dim>                    quadrature(2);
-        FEValues<dim>                        values(context.mapping,
-                             d.fe_smooth,
-                             quadrature,
-                             update_values | update_JxW_values);
-        std::vector<types::global_dof_index> indices(d.fe_smooth.n_dofs_per_cell());
-        dealii::Vector<double>               local(d.fe_smooth.n_dofs_per_cell());
-        for (const auto &cell : d.smooth_dofs.active_cell_iterators())
-          if (cell->is_locally_owned())
-            {
-              values.reinit(cell);
-              local = 0;
-              for (unsigned int q = 0; q < quadrature.size(); ++q)
-                for (unsigned int i = 0; i < local.size(); ++i)
-                  local[i] += values.shape_value(i, q) * values.JxW(q);
-              cell->get_dof_indices(indices);
-              d.smooth_constraints.distribute_local_to_global(local, indices, d.lumped_mass);
-            }
-        d.lumped_mass.compress(VectorOperation::add);
+        compute_lumped_mass(d.smooth_dofs, context.mapping, d.smooth_constraints, d.lumped_mass);
       }
   }
 

@@ -13,19 +13,6 @@ namespace vofdem
 {
   using namespace dealii;
 
-  namespace
-  {
-    /** Is the parsed expression a plain number? Then it is returned in `value`. */
-    bool
-    constant_expression(const std::string &expression, double &value)
-    {
-      const std::string text = trim(expression);
-      char             *end  = nullptr;
-      value                  = std::strtod(text.c_str(), &end);
-      return !text.empty() && end != nullptr && *end == '\0';
-    }
-  } // namespace
-
 
 
   template <int dim>
@@ -220,9 +207,8 @@ namespace vofdem
     d.velocity = parse_function<dim>(prm, dim, where + " / subsection Velocity");
     prm.leave_subsection();
     prm.enter_subsection("Void fraction");
-    d.void_fraction = parse_function<dim>(prm, 1, where + " / subsection Void fraction");
-    d.constant_void_fraction =
-      constant_expression(prm.get("Function expression"), d.void_fraction_value);
+    d.void_fraction          = parse_function<dim>(prm, 1, where + " / subsection Void fraction");
+    d.constant_void_fraction = parse_number(prm.get("Function expression"), d.void_fraction_value);
     check_input(!d.use_fluid || (d.constant_void_fraction && d.void_fraction_value == 1),
                 "`subsection Void fraction` in `" + where +
                   "` is for `Velocity = "

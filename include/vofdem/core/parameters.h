@@ -96,6 +96,14 @@ namespace vofdem
   std::vector<std::string>
   split_and_trim(const std::string &text, const char separator);
 
+  /**
+   * Is `text` (white space around it ignored) one finite number and nothing else? Then it
+   * is stored in `value` (the only place the project converts a prm number by hand: lists,
+   * points, and the entries that take a number or an expression or `auto`).
+   */
+  bool
+  parse_number(const std::string &text, double &value);
+
   /** Leading and trailing white space removed. */
   std::string
   trim(const std::string &text);

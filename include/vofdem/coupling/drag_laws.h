@@ -4,6 +4,8 @@
 // Plain inline functions (no deal.II): the coupling's force loop calls them per grain.
 #pragma once
 
+#include <vofdem/particles/grain_geometry.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -114,7 +116,7 @@ namespace vofdem
                       const double mu,
                       const double g)
     {
-      const double weight = (rho_p - rho) * g * M_PI * d * d * d / 6;
+      const double weight = (rho_p - rho) * g * grain::sphere_volume(d);
       double       lo = 0, hi = 100;
       for (int k = 0; k < 200; ++k)
         {
