@@ -138,15 +138,27 @@ vofdem_convergence_test(fluid/mms_3d_taylor_hood PRM scenes/mms_3d.prm LEVELS "1
 # gradient of the parsed exact solution): bounds on them and on p*, Q, plus the whole table as
 # a regression (default strict tolerances: 1 rank repeats every digit).
 set(_poiseuille_exact "velocity_error_l2@1:1<=1e-11,pressure_error_l2@1:1<=1e-10,pressure_difference=0.8:1e-10,flow_rate_inflow=-0.666666666666667:1e-12,flow_rate_outflow=0.666666666666667:1e-12")
+# The columns at round-off (errors against the exact solution, divergence, residual) depend
+# on the BLAS kernels the CPU gets (MUMPS): between an Intel Xeon and an AMD EPYC they were
+# up to 3.2e-16 apart (1.5e-5 relative). They are compared absolutely, 1e-14 (fluid_residual
+# 1e-15); the CHECKS bound them; every other number strictly.
+set(_poiseuille_roundoff "fluid_residual:-r 1e300 -a 1e-15,divergence_l2:-r 1e300 -a 1e-14,velocity_error_l2:-r 1e300 -a 1e-14,velocity_error_h1:-r 1e300 -a 1e-14,pressure_error_l2:-r 1e300 -a 1e-14")
 vofdem_reference_test(fluid/poiseuille PRM scenes/poiseuille.prm CHECKS "${_poiseuille_exact}"
-  EXPECTED scenes/poiseuille.output)
+  EXPECTED scenes/poiseuille.output
+  COLUMN_TOLERANCES "${_poiseuille_roundoff}")
 vofdem_reference_test(fluid/poiseuille_pressure PRM scenes/poiseuille_pressure.prm
-  CHECKS "${_poiseuille_exact}" EXPECTED scenes/poiseuille_pressure.output)
+  CHECKS "${_poiseuille_exact}" EXPECTED scenes/poiseuille_pressure.output
+  COLUMN_TOLERANCES "${_poiseuille_roundoff}")
 # Two still layers (density ratio 833) with the interface on cell faces stay at rest: the
 # spurious velocity below 1e-11 m/s on every row (measured 5.1e-12), and the table as a
 # regression (strict: newton_iterations and the round-off velocities included).
+# The velocities are round-off and so are the Newton and linear iteration counts (the
+# residual sits at the tolerance): between an Intel Xeon and an AMD EPYC (other BLAS
+# kernels) a step took 1 Newton iteration instead of 2. Those columns absolutely (a
+# velocity 1e-11, an iteration or two); cells and dofs exactly.
 vofdem_reference_test(fluid/two_layers PRM scenes/two_layers.prm CHECKS "max_velocity<=1e-11"
-  EXPECTED scenes/two_layers.output IGNORE "wall_time,fluid_residual")
+  EXPECTED scenes/two_layers.output IGNORE "wall_time,fluid_residual"
+  COLUMN_TOLERANCES "newton_iterations:-r 1e300 -a 2,linear_iterations:-r 1e300 -a 3,jacobian_updates:-r 1e300 -a 1,fluid_kinetic_energy:-r 1e300 -a 1e-22,divergence_l2:-r 1e300 -a 1e-10,max_velocity:-r 1e300 -a 1e-11,cfl:-r 1e300 -a 2e-12")
 # A smooth stratification: spurious currents vanish at least at the pressure order (2);
 # observed 2.8 (the L2-type velocity error gains an order over the pressure error).
 vofdem_convergence_test(fluid/stratification PRM scenes/stratification.prm LEVELS "0 1 2 3"
@@ -186,9 +198,12 @@ vofdem_reference_test(fluid/dfg_2d_1_level2 PRM scenes/dfg_2d_1_level2.prm
   CHECKS "drag_coefficient=5.57953523384:3e-5,lift_coefficient=0.010618948146:3e-3,pressure_difference=0.11752016697:2e-2")
 # The short transient as a regression (cells, dofs, iterations, forces, CFL): fails if the
 # Kelly indicator, the CFL step control or the solution transfer change. Default strict
-# tolerances (1 rank repeats every printed digit).
+# tolerances (1 rank repeats every printed digit), but the direct solver's round-off depends
+# on the CPU's BLAS kernels: between an Intel Xeon and an AMD EPYC 9e-12 relative apart,
+# 5.2e-11 in force_y and lift_coefficient (small values): those of transient_np1_np2.
 vofdem_scene_test(fluid/transient PRM scenes/fluid_transient.prm OUTPUT scenes/fluid_transient.output
-  IGNORE "wall_time,fluid_residual")
+  IGNORE "wall_time,fluid_residual" TOLERANCES "-2 -r 1e-10 -a 1e-11"
+  COLUMN_TOLERANCES "force_y:-r 5e-9,lift_coefficient:-r 5e-9")
 # Slip walls (plug flow exact, KLU; measured velocity L2 error 8.6e-15, pressure 4.4e-13),
 # and the table as a regression. Picard, grad-div, steady cycles with Kelly refinement.
 vofdem_reference_test(fluid/slip_channel PRM scenes/slip_channel.prm
@@ -382,6 +397,7 @@ vofdem_reference_test(vof/rising_bubble PRM scenes/vof_rising_bubble.prm
 # solver tolerance, as fluid/poiseuille); with Q1/Q1 the errors converge at the orders of
 # strong no-slip.
 vofdem_reference_test(fluid/poiseuille_weak PRM scenes/poiseuille_weak.prm
-  CHECKS "${_poiseuille_exact}" EXPECTED scenes/poiseuille_weak.output)
+  CHECKS "${_poiseuille_exact}" EXPECTED scenes/poiseuille_weak.output
+  COLUMN_TOLERANCES "${_poiseuille_roundoff}")
 vofdem_convergence_test(fluid/poiseuille_weak_q1 PRM scenes/poiseuille_weak_q1.prm
   LEVELS "2 3 4 5" ORDERS "velocity_error_l2=2,velocity_error_h1=1")
