@@ -308,6 +308,7 @@ namespace vofdem
     // Every check that needs the whole scene, before any work.
     adaptivity.check(context());
     postprocessing.check(context());
+    postprocessing.connect(context());
 
     if (!checkpoint.resume)
       for (auto *p : physics)

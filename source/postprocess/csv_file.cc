@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 #include <vector>
 
 namespace vofdem
@@ -16,6 +17,31 @@ namespace vofdem
     char buffer[32];
     std::snprintf(buffer, sizeof(buffer), "%.15g", value);
     return buffer;
+  }
+
+
+
+  std::string
+  save_numbers(const std::vector<double> &values)
+  {
+    std::ostringstream out;
+    out << std::hexfloat;
+    for (const double v : values)
+      out << v << ' ';
+    return out.str();
+  }
+
+
+
+  std::vector<double>
+  load_numbers(const std::string &state)
+  {
+    std::istringstream  in(state);
+    std::vector<double> values;
+    std::string         word;
+    while (in >> word)
+      values.push_back(std::strtod(word.c_str(), nullptr)); // (hexfloat)
+    return values;
   }
 
 

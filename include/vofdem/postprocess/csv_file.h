@@ -1,10 +1,12 @@
-// A CSV file of a postprocessor, one row per point and output time, that a resumed run continues.
+// A CSV file of a postprocessor, one row per point and output time, that a resumed run
+// continues; the state of a postprocessor's numbers.
 #pragma once
 
 #include <mpi.h>
 
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace vofdem
 {
@@ -45,4 +47,13 @@ namespace vofdem
   /** `value` with 15 significant digits, as statistics.csv writes its doubles. */
   std::string
   csv_number(const double value);
+
+  /** The numbers a postprocessor's statistics columns repeat, as its save_state(): in
+      hexfloat, so that a resumed run repeats them bit for bit. */
+  std::string
+  save_numbers(const std::vector<double> &values);
+
+  /** The numbers of save_numbers(). */
+  std::vector<double>
+  load_numbers(const std::string &state);
 } // namespace vofdem

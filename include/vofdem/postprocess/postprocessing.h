@@ -13,11 +13,12 @@ namespace vofdem
 {
   /**
    * Owned by Simulation<dim>: builds the postprocessors of `List`, asks them to check the
-   * scene, and executes them at the state after a step when one is due: at the first state
-   * of a run, then whenever the simulated time reaches the next multiple of `Interval`
-   * (every step for 0); and once more at the end of the run if its last step was not due.
-   * Their statistics columns follow those of the physics, in the order of `List`, and
-   * repeat the values of the last output of the schedule.
+   * scene, and executes each at the state after a step when it is due on its own schedule:
+   * at the first state of a run, then whenever the simulated time reaches the next multiple
+   * of its `Interval` (`subsection <Name>`; by default the `Interval` of `subsection
+   * Postprocess`; every step for 0); and once more at the end of the run if its last step
+   * was not due. Their statistics columns follow those of the physics, in the order of
+   * `List`, and repeat the values of each one's last output of its schedule.
    */
   template <int dim>
   class Postprocessing
@@ -33,27 +34,32 @@ namespace vofdem
     void
     check(const SimulationContext<dim> &context) const;
 
+    /** Each postprocessor's connect(): after check(), before any dofs exist. */
+    void
+    connect(const SimulationContext<dim> &context);
+
     bool
     empty() const
     {
       return postprocessors.empty();
     }
 
-    /** Open the files (on resume, after load_state(): keep the rows up to the last output of
-        the schedule before the checkpoint). */
+    /** Open the files (on resume, after load_state(): keep each one's rows up to the last
+        output of its schedule before the checkpoint). */
     void
     open_files(const SimulationContext<dim> &context, const bool resume);
 
-    /** Execute the postprocessors if an output of the schedule is due at the present
-        state (before the statistics row of the step). */
+    /** Execute the postprocessors whose output is due at the present state (before the
+        statistics row of the step). */
     void
     execute_if_due(const SimulationContext<dim> &context);
 
     /**
-     * At the end of a run, after its last statistics row and checkpoint: execute if the
-     * last step had no output. This output is outside the schedule: no statistics row shows
-     * it, no checkpoint holds it, and a run resumed from the last checkpoint drops its rows
-     * (the unbroken run never wrote them), so that a run in parts writes what one run does.
+     * At the end of a run, after its last statistics row and checkpoint: execute those
+     * whose schedule had no output at the last step. This output is outside the schedule: no
+     * statistics row shows it, no checkpoint holds it, and a run resumed from the last checkpoint
+     * drops its rows (the unbroken run never wrote them), so that a run in parts writes what one
+     * run does.
      */
     void
     execute_at_end(const SimulationContext<dim> &context);
@@ -71,14 +77,23 @@ namespace vofdem
     output_files() const;
 
   private:
-    std::vector<std::unique_ptr<Postprocessor<dim>>> postprocessors;
-    /** `Interval` (s of simulated time; 0: every step). */
-    double interval = 0;
-    /** The time of the next output of the schedule. */
-    double next_time = 0;
-    /** The time of the last output of the schedule (-1: none yet). */
-    double last_scheduled_time = -1;
-    /** The step of the last output of the schedule (-1: none yet). */
-    long long last_scheduled_step = -1;
+    /** A postprocessor of `List` and its schedule. */
+    struct Scheduled
+    {
+      std::unique_ptr<Postprocessor<dim>> postprocessor;
+      /** Its `Interval` (s of simulated time; 0: every step). */
+      double interval = 0;
+      /** The time of the next output of its schedule. */
+      double next_time = 0;
+      /** The time of the last output of its schedule (-1: none yet). */
+      double last_time = -1;
+      /** The step of the last output of its schedule (-1: none yet). */
+      long long last_step = -1;
+
+      bool
+      due(const double time) const;
+    };
+
+    std::vector<Scheduled> postprocessors;
   };
 } // namespace vofdem

@@ -16,8 +16,13 @@ namespace vofdem
   /**
    * A postprocessor reduces the state of the scene to numbers of its own: files in the
    * output folder and columns of statistics.csv. Postprocessing<dim> runs the ones listed in
-   * `List` at the times of `Interval` and at the last step of a run; a postprocessor only
-   * computes and writes when asked, and never changes the state of a physics.
+   * `List`, each at the times of its `Interval` and at the last step of a run; a
+   * postprocessor only computes and writes when asked, and never changes the state of a
+   * physics (it may ask one, in connect(), to prepare a measurement with each mesh).
+   *
+   * Its entries are in `subsection Postprocess / subsection <Name>`: its registered name
+   * with a capital first letter (`bed profile`: `subsection Bed profile`), where
+   * Postprocessing<dim> also declares its `Interval`.
    *
    * Every hook is collective (called on every rank); a file is written by rank 0 alone.
    */
@@ -35,6 +40,13 @@ namespace vofdem
         once every physics is built, before any work. */
     virtual void
     check(const SimulationContext<dim> &) const
+    {}
+
+    /** After check(), before the mesh's dofs exist (setup_dofs() or a resume's
+        deserialize()): find the physics it reads and ask them for what they must prepare
+        with each mesh (e.g. the dofs of a boundary whose force is measured). */
+    virtual void
+    connect(const SimulationContext<dim> &)
     {}
 
     /**
