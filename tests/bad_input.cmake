@@ -36,8 +36,8 @@ vofdem_error_test(bad_input/fluid_newton_not_converging PRM bad_input/fluid_newt
 vofdem_error_test(bad_input/fluid_nan PRM bad_input/fluid_nan.prm EXIT_CODE 2 MESSAGE "not finite at step 3 (t = 0.3 s)" "first in the cell at (1.375 0.125)" FILE output/poiseuille/checkpoint.last output/poiseuille/checkpoint-0/metadata)
 vofdem_error_test(bad_input/kelly_without_fluid PRM bad_input/kelly_without_fluid.prm MESSAGE "`Indicators = kelly`" "no fluid")
 vofdem_error_test(bad_input/steady_with_particles PRM bad_input/steady_with_particles.prm MESSAGE "`Method = steady`" "no steady state")
-vofdem_error_test(bad_input/fluid_pressure_point_coordinates PRM bad_input/fluid_pressure_point_coordinates.prm MESSAGE "`Pressure points`" "needs 2 comma-separated coordinates")
-vofdem_error_test(bad_input/fluid_force_boundary_unknown PRM bad_input/fluid_force_boundary_unknown.prm MESSAGE "subsection Forces" "'cylinder'" "its boundaries are")
+vofdem_error_test(bad_input/fluid_pressure_point_coordinates PRM bad_input/fluid_pressure_point_coordinates.prm MESSAGE "`Pressure points` in `subsection Postprocess / subsection Pressure probes`" "needs 2 comma-separated coordinates")
+vofdem_error_test(bad_input/fluid_force_boundary_unknown PRM bad_input/fluid_force_boundary_unknown.prm MESSAGE "subsection Postprocess / subsection Forces" "'cylinder'" "its boundaries are")
 vofdem_error_test(bad_input/fluid_reference_density_zero PRM bad_input/fluid_reference_density_zero.prm MESSAGE "`Reference density`" "set it > 0")
 vofdem_error_test(bad_input/fluid_reference_density_word PRM bad_input/fluid_reference_density_word.prm MESSAGE "`Reference density`" "'water'")
 vofdem_error_test(bad_input/dem_region_too_full PRM bad_input/dem_region_too_full.prm MESSAGE "asks for" "but the box holds only" "`Volume fraction`")
@@ -54,8 +54,8 @@ vofdem_error_test(bad_input/coupling_refinement_limit PRM bad_input/coupling_ref
 # VOF.
 vofdem_error_test(bad_input/vof_initial_outside PRM bad_input/vof_initial_outside.prm MESSAGE "`subsection Initial phase fraction`" "outside [0, 1]")
 vofdem_error_test(bad_input/vof_compression_negative PRM bad_input/vof_compression_negative.prm MESSAGE "`Compression coefficient`" "must be >= 0")
-vofdem_error_test(bad_input/vof_elevation_point PRM bad_input/vof_elevation_point.prm MESSAGE "`Surface elevation points`" "is not an x coordinate")
-vofdem_error_test(bad_input/vof_elevation_outside PRM bad_input/vof_elevation_outside.prm MESSAGE "`Surface elevation points`" "passes no cell of the mesh")
+vofdem_error_test(bad_input/vof_elevation_point PRM bad_input/vof_elevation_point.prm MESSAGE "`Surface elevation points` in `subsection Postprocess / subsection Surface elevation`" "is not an x coordinate")
+vofdem_error_test(bad_input/vof_elevation_outside PRM bad_input/vof_elevation_outside.prm MESSAGE "`Surface elevation points` in `subsection Postprocess / subsection Surface elevation`" "passes no cell of the mesh")
 vofdem_error_test(bad_input/vof_density_zero PRM bad_input/vof_density_zero.prm MESSAGE "`Air density`" "must be greater than zero")
 vofdem_error_test(bad_input/vof_without_fluid PRM bad_input/vof_without_fluid.prm MESSAGE "`Velocity = fluid`" "has no fluid")
 vofdem_error_test(bad_input/interface_without_vof PRM bad_input/interface_without_vof.prm MESSAGE "`Indicators = interface`" "no phase fraction")
@@ -64,13 +64,17 @@ vofdem_error_test(bad_input/vof_surface_tension_negative PRM bad_input/vof_surfa
 vofdem_error_test(bad_input/vof_band_wider_than_domain PRM bad_input/vof_band_wider_than_domain.prm MESSAGE "`Band` in `subsection Adaptivity / subsection Interface indicator`" "wider than the domain")
 # Beds: DEM planes, the measurement slab, the pressure drop.
 vofdem_error_test(bad_input/dem_plane_malformed PRM bad_input/dem_plane_malformed.prm MESSAGE "`Planes` in `subsection DEM`" "x, y, z : nx, ny, nz")
-vofdem_error_test(bad_input/coupling_slab_inverted PRM bad_input/coupling_slab_inverted.prm MESSAGE "`Measurement slab` in `subsection Coupling`" "z1 < z2")
-vofdem_error_test(bad_input/fluid_pressure_drop_one_boundary PRM bad_input/fluid_pressure_drop_one_boundary.prm MESSAGE "`Pressure drop boundaries` in `subsection Fluid` needs two boundary names")
-vofdem_error_test(bad_input/coupling_bed_bottom_not_a_number PRM bad_input/coupling_bed_bottom_not_a_number.prm MESSAGE "`Bed bottom` in `subsection Coupling` must be `auto` or a height")
+vofdem_error_test(bad_input/coupling_slab_inverted PRM bad_input/coupling_slab_inverted.prm MESSAGE "`Measurement slab` in `subsection Postprocess / subsection Bed statistics`" "z1 < z2")
+vofdem_error_test(bad_input/fluid_pressure_drop_one_boundary PRM bad_input/fluid_pressure_drop_one_boundary.prm MESSAGE "`Pressure drop boundaries` in `subsection Postprocess / subsection Pressure probes` needs two boundary names")
+vofdem_error_test(bad_input/coupling_bed_bottom_not_a_number PRM bad_input/coupling_bed_bottom_not_a_number.prm MESSAGE "`Bed bottom` in `subsection Postprocess / subsection Bed statistics` must be `auto` or a height")
 vofdem_error_test(bad_input/load_balancing_negative_imbalance PRM bad_input/load_balancing_negative_imbalance.prm MESSAGE "entry named Maximum imbalance does not match" )
 vofdem_error_test(bad_input/load_balancing_negative_contact_weight PRM bad_input/load_balancing_negative_contact_weight.prm MESSAGE "entry named Contact weight does not match" )
 vofdem_error_test(bad_input/fluid_weak_no_slip_penalty_zero PRM bad_input/fluid_weak_no_slip_penalty_zero.prm MESSAGE "`Weak no-slip penalty`" "must be > 0")
-vofdem_error_test(bad_input/fluid_force_on_weak_no_slip PRM bad_input/fluid_force_on_weak_no_slip.prm MESSAGE "`Boundary = top`" "subsection Forces" "Fluid = no-slip")
+vofdem_error_test(bad_input/fluid_force_on_weak_no_slip PRM bad_input/fluid_force_on_weak_no_slip.prm MESSAGE "`Boundary = top` in `subsection Postprocess / subsection Forces`" "Fluid = no-slip")
+# The moved postprocessing entries: listed without their physics, a one-line error naming
+# the postprocessor and the physics; at their old place, deal.II's error for an unknown entry.
+vofdem_error_test(bad_input/postprocess_bubble_without_vof PRM bad_input/postprocess_bubble_without_vof.prm MESSAGE "The `bubble` postprocessor in `List` of `subsection Postprocess` needs the free surface" "`subsection VOF`")
+vofdem_error_test(bad_input/fluid_pressure_points_old_place PRM bad_input/fluid_pressure_points_old_place.prm MESSAGE "No entry with name <Pressure points>" "Did you mean `Pressure points` in `subsection Postprocess / subsection Pressure probes`?")
 # The coupling's force models: a name no model is registered under is refused with the allowed ones.
 vofdem_error_test(bad_input/coupling_unknown_force PRM bad_input/coupling_unknown_force.prm MESSAGE "entry named Forces" "pressure gradient|virtual mass|viscous")
 vofdem_error_test(bad_input/coupling_unknown_lift PRM bad_input/coupling_unknown_lift.prm MESSAGE "entry named Lift model" "none|constant")

@@ -365,7 +365,7 @@ vofdem_restart_test(vof/dam_break_restart_np1 PRM scenes/vof_dam_break_restart.p
 vofdem_reference_test(vof/two_layers PRM scenes/vof_two_layers.prm
   CHECKS "max_velocity<=3e-11,|water_volume_error|<=1e-15,${_vof_bounds}")
 vofdem_restart_test(vof/vortex_amr_restart_np2 PRM scenes/vof_vortex_amr.prm RANKS 2 SPLIT_STEP 53)
-# Free-surface elevation along vertical lines (`Surface elevation points`), 2 ranks: a
+# Free-surface elevation along vertical lines (`surface elevation` postprocessor), 2 ranks: a
 # surface stepping by one cell, on cell faces (the exact values to the motion of one step).
 vofdem_reference_test(vof/surface_elevation_np2 PRM scenes/vof_surface_elevation.prm RANKS 2
   CHECKS "surface_elevation_1=0.5:1e-4,surface_elevation_2=0.5:1e-4,surface_elevation_3=0.5625:1e-4")

@@ -7,8 +7,10 @@ set -e
 export DEAL_II_NUM_THREADS=1
 cat > output/packed-bed-uniform.prm <<PRM
 include prm/packed-bed.prm
-subsection Coupling
-  set Measurement slab = 0.025, 0.05
+subsection Postprocess
+  subsection Bed statistics
+    set Measurement slab = 0.025, 0.05
+  end
 end
 subsection Output
   set Directory = output/packed-bed-uniform

@@ -170,11 +170,9 @@ namespace vofdem
         return b;
       }
     } batch;
-    bool                two_way   = true;
-    bool                filtered  = true;
-    double              bed_floor = 0, cross_section = 0;
-    bool                bed_floor_given = false;
-    std::vector<double> slab; // `Measurement slab`: z1, z2 or empty
+    bool   two_way    = true;
+    bool   filtered   = true;
+    double bed_bottom = 0, cross_section = 0; // VoidFraction::bed_column()
     /** `Coupling interval`: DEM steps per fluid step. */
     unsigned int coupling_interval = 1;
     /** d_max and the filter length of the run's start, from a checkpoint (-1: none). */

@@ -327,11 +327,10 @@ namespace vofdem
                 hi             = std::max(hi, z);
               }
           }
-      lo     = Utilities::MPI::min(lo, context.mpi_communicator);
-      hi     = Utilities::MPI::max(hi, context.mpi_communicator);
-      volume = Utilities::MPI::sum(volume, context.mpi_communicator);
-      if (!d.bed_floor_given)
-        d.bed_floor = lo;
+      lo              = Utilities::MPI::min(lo, context.mpi_communicator);
+      hi              = Utilities::MPI::max(hi, context.mpi_communicator);
+      volume          = Utilities::MPI::sum(volume, context.mpi_communicator);
+      d.bed_bottom    = lo;
       d.cross_section = volume / (hi - lo);
     }
   }

@@ -1,5 +1,5 @@
 // VoidFraction<dim>: the entries of `subsection Coupling`, declared and parsed (kernel,
-// filter length, the force models of `Forces`, the bed statistics' slab and floor).
+// filter length, the force models of `Forces`).
 
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/parameters.h>
@@ -78,19 +78,6 @@ namespace vofdem
                       "sub-step from the grain's velocity then, gamma (u_f - u_p(t)), with "
                       "gamma and u_f of the last update (stable for longer `Coupling "
                       "interval`s).");
-    prm.declare_entry("Bed bottom",
-                      "auto",
-                      Patterns::Anything(),
-                      "Height (along -g, m) of the bottom of the bed for `bed_height` and "
-                      "`bed_void_fraction`; `auto`: the lowest point of the mesh.");
-    prm.declare_entry("Measurement slab",
-                      "",
-                      Patterns::Anything(),
-                      "Two heights 'z1, z2' (along -g, m) of a slab inside a bed, like the "
-                      "pressure taps of an experiment: slab_void_fraction = 1 - (volume of "
-                      "the grains whose centres lie in it) / (slab volume), and, with the "
-                      "fluid, slab_pressure_gradient = the mean of -dp*/dz over it (Pa/m). "
-                      "Empty for none.");
     prm.declare_entry("Cell size factor",
                       "3",
                       Patterns::Double(0.),
@@ -135,23 +122,6 @@ namespace vofdem
     }
     data->updated           = prm.get("Fluid forces in sub-steps") == "updated";
     data->coupling_interval = prm.get_integer("Coupling interval");
-    data->slab              = get_double_list(prm, "Measurement slab");
-    check_input(data->slab.empty() || (data->slab.size() == 2 && data->slab[0] < data->slab[1]),
-                "`Measurement slab` in `" + where +
-                  "` needs two heights 'z1, z2' with z1 < z2 (it is '" +
-                  prm.get("Measurement slab") + "').");
-    {
-      const std::string bottom = prm.get("Bed bottom");
-      if (bottom != "auto")
-        {
-          char *end       = nullptr;
-          data->bed_floor = std::strtod(bottom.c_str(), &end);
-          check_input(!bottom.empty() && *end == '\0',
-                      "`Bed bottom` in `" + where + "` must be `auto` or a height in m (it is '" +
-                        bottom + "').");
-          data->bed_floor_given = true;
-        }
-    }
     prm.leave_subsection();
     check_input(data->alpha_min > 0 && data->alpha_min < 1,
                 "`Minimum void fraction` in `" + where + "` must lie in (0, 1).");

@@ -1,5 +1,5 @@
-// VoidFraction<dim>: the coupling's statistics, the forces on the grains and the bed
-// statistics (solid fraction, bed height, the slab of `Measurement slab`).
+// VoidFraction<dim>: the coupling's statistics (the void fraction's conservation and the
+// forces on the grains) and the bed column that the `bed statistics` postprocessor measures.
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -49,68 +49,13 @@ namespace vofdem
               minimum = std::min(minimum, values[q]);
             }
         }
-    sums.resize(4); // and the sums of the grains' heights above the bed bottom and their count
     for (const auto &particle : particles->handler())
       {
         const double dp = particle.get_properties()[particles->diameter_slot()];
         sums[1] += dim == 3 ? M_PI * dp * dp * dp / 6 : M_PI * dp * dp / 4;
-        sums[3] += d.up * particle.get_location() - d.bed_floor;
       }
     ExactSum::reduce(sums, context.mpi_communicator);
     const double solid = sums[0].value(), grains = sums[1].value();
-    const double n_grains = particles->handler().n_global_particles();
-    // A bed of uniform density from the bottom to H has its grain centres at H/2 on average.
-    const double height = n_grains > 0 ? 2 * sums[3].value() / n_grains : 0.;
-    statistics.add("bed_height", height);
-    statistics.add("bed_void_fraction", height > 0 ? 1 - grains / (d.cross_section * height) : 1.);
-    if (d.slab.size() == 2)
-      {
-        // The slab: the grains whose centres lie in it, its volume and, with the fluid,
-        // the integral of -dp*/dz (from the quadrature points inside it: exact when z1 and
-        // z2 lie on cell faces).
-        std::vector<ExactSum> slab(3);
-        for (const auto &particle : particles->handler())
-          {
-            const double z = d.up * particle.get_location();
-            if (z >= d.slab[0] && z < d.slab[1])
-              {
-                const double dp = particle.get_properties()[particles->diameter_slot()];
-                slab[0] += dim == 3 ? M_PI * dp * dp * dp / 6 : M_PI * dp * dp / 4;
-              }
-          }
-        if (d.fluid != nullptr)
-          {
-            const auto                      &fluid_dofs = d.fluid->get_dof_handler();
-            const QGauss<dim>                q(fluid_dofs.get_fe().degree + 1);
-            FEValues<dim>                    fv(context.mapping,
-                             fluid_dofs.get_fe(),
-                             q,
-                             update_gradients | update_quadrature_points | update_JxW_values);
-            std::vector<Tensor<1, dim>>      grad_p(q.size());
-            const FEValuesExtractors::Scalar pressure(dim);
-            for (const auto &cell : fluid_dofs.active_cell_iterators())
-              if (cell->is_locally_owned())
-                {
-                  fv.reinit(cell);
-                  fv[pressure].get_function_gradients(d.fluid->get_solution(), grad_p);
-                  for (unsigned int k = 0; k < q.size(); ++k)
-                    {
-                      const double z = d.up * fv.quadrature_point(k);
-                      if (z >= d.slab[0] && z <= d.slab[1])
-                        {
-                          slab[1] += fv.JxW(k);
-                          slab[2] += -(d.up * grad_p[k]) * fv.JxW(k);
-                        }
-                    }
-                }
-          }
-        ExactSum::reduce(slab, context.mpi_communicator);
-        const double volume =
-          d.fluid != nullptr ? slab[1].value() : d.cross_section * (d.slab[1] - d.slab[0]);
-        statistics.add("slab_void_fraction", 1 - slab[0].value() / volume);
-        if (d.fluid != nullptr)
-          statistics.add("slab_pressure_gradient", slab[2].value() / volume);
-      }
     statistics.add("grain_volume", grains);
     statistics.add("solid_volume", solid);
     statistics.add("void_fraction_conservation_error",
@@ -180,8 +125,25 @@ namespace vofdem
 
 
 
+  template <int dim>
+  typename VoidFraction<dim>::BedColumn
+  VoidFraction<dim>::bed_column() const
+  {
+    BedColumn column;
+    column.up            = data->up;
+    column.bottom        = data->bed_bottom;
+    column.cross_section = data->cross_section;
+    return column;
+  }
+
+
+
   template void
   VoidFraction<2>::add_statistics(Statistics &);
+  template VoidFraction<2>::BedColumn
+  VoidFraction<2>::bed_column() const;
+  template VoidFraction<3>::BedColumn
+  VoidFraction<3>::bed_column() const;
   template void
   VoidFraction<3>::add_statistics(Statistics &);
 } // namespace vofdem

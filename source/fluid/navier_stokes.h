@@ -238,6 +238,25 @@ namespace vofdem
       return present;
     }
 
+    void
+    measure_force(const dealii::types::boundary_id id, const std::string &where) override;
+
+    dealii::Tensor<1, dim>
+    boundary_force() const override
+    {
+      return last_force;
+    }
+
+    std::vector<double>
+    pressure_at(const std::vector<dealii::Point<dim>> &points,
+                const std::string                     &entry) const override;
+
+    std::vector<double>
+    mean_boundary_pressure(const std::vector<dealii::types::boundary_id> &ids) const override;
+
+    std::vector<double>
+    flow_rates(const std::vector<dealii::types::boundary_id> &ids) override;
+
   private:
     using VectorType = dealii::TrilinosWrappers::MPI::Vector;
 
@@ -374,13 +393,8 @@ namespace vofdem
     bool         jacobian_reuse       = true;
     double       reuse_contraction    = 0.1;
 
-    // Postprocessing.
-    dealii::types::boundary_id              force_boundary = dealii::numbers::invalid_boundary_id;
-    double                                  force_velocity = 1, force_length = 1;
-    std::vector<dealii::Point<dim>>         pressure_points;
-    std::vector<dealii::types::boundary_id> flow_rate_boundaries;
-    /** `Pressure drop boundaries`: the two boundaries of pressure_drop, or empty. */
-    std::vector<dealii::types::boundary_id> pressure_drop_boundaries;
+    // Postprocessing: the boundary of measure_force(), or none.
+    dealii::types::boundary_id force_boundary = dealii::numbers::invalid_boundary_id;
 
     // State.
     std::unique_ptr<dealii::FESystem<dim>> fe;

@@ -165,40 +165,6 @@ namespace vofdem
                       "GMRES needs fewer than 100 iterations.");
     prm.leave_subsection();
 
-    prm.enter_subsection("Forces");
-    prm.declare_entry("Boundary",
-                      "",
-                      Patterns::Anything(),
-                      "Name of the boundary whose force is written (force_x, force_y(, "
-                      "force_z), drag_coefficient, lift_coefficient); empty for none. The "
-                      "force is the weak residual tested with the boundary's shape "
-                      "functions (a volume integral, accurate to the solution's order).");
-    prm.declare_entry("Reference velocity",
-                      "1",
-                      Patterns::Double(0),
-                      "U of c = 2 F / (rho_ref U^2 L).");
-    prm.declare_entry("Reference length",
-                      "1",
-                      Patterns::Double(0),
-                      "L of c = 2 F / (rho_ref U^2 L): a length in 2D, an area in 3D.");
-    prm.leave_subsection();
-    prm.declare_entry("Pressure points",
-                      "",
-                      Patterns::Anything(),
-                      "Points, separated by ';', where p* is written (pressure_1, "
-                      "pressure_2, ...); with two points also pressure_difference = "
-                      "p*(1) - p*(2).");
-    prm.declare_entry("Flow rate boundaries",
-                      "",
-                      Patterns::Anything(),
-                      "Boundary names, comma separated: flow_rate_<name> = integral of "
-                      "alpha u.n (m^3/s, per unit depth in 2D).");
-    prm.declare_entry("Pressure drop boundaries",
-                      "",
-                      Patterns::Anything(),
-                      "Two boundary names 'a, b': pressure_drop = mean p* over a minus mean "
-                      "p* over b (Pa), for example the inlet and the outlet of a bed; empty "
-                      "for none.");
     prm.leave_subsection();
   }
 
@@ -344,48 +310,6 @@ namespace vofdem
                 "monolithic matrix, whose pressure block is zero for Taylor-Hood elements: "
                 "use `Method = direct`, or `Element = equal-order`.");
 
-    prm.enter_subsection("Forces");
-    const std::string force_name = trim(prm.get("Boundary"));
-    if (!force_name.empty())
-      {
-        force_boundary =
-          context.boundaries.id(force_name, "Boundary` in `subsection Fluid / subsection Forces");
-        check_input(reference_density > 0,
-                    "The force coefficients of `subsection Fluid / subsection Forces` divide by "
-                    "`Reference density`, which is 0: set it > 0 in `subsection Fluid`.");
-      }
-    force_velocity = get_positive(prm, "Reference velocity", where + " / subsection Forces");
-    force_length   = get_positive(prm, "Reference length", where + " / subsection Forces");
-    prm.leave_subsection();
-
-    for (const auto &item : split_and_trim(prm.get("Pressure points"), ';'))
-      {
-        const auto numbers = split_and_trim(item, ',');
-        check_input(numbers.size() == dim,
-                    "`Pressure points` in `subsection Fluid`: '" + item + "' needs " +
-                      std::to_string(dim) + " comma-separated coordinates.");
-        Point<dim> p;
-        for (unsigned int d = 0; d < dim; ++d)
-          {
-            char *end = nullptr;
-            p[d]      = std::strtod(numbers[d].c_str(), &end);
-            check_input(*end == '\0',
-                        "`Pressure points` in `subsection Fluid`: '" + numbers[d] +
-                          "' is not a number.");
-          }
-        pressure_points.push_back(p);
-      }
-    for (const auto &name : split_and_trim(prm.get("Flow rate boundaries"), ','))
-      flow_rate_boundaries.push_back(
-        context.boundaries.id(name, "Flow rate boundaries` in `subsection Fluid"));
-    pressure_drop_boundaries.clear();
-    const auto drop_names = split_and_trim(prm.get("Pressure drop boundaries"), ',');
-    check_input(drop_names.empty() || drop_names.size() == 2,
-                "`Pressure drop boundaries` in `subsection Fluid` needs two boundary names "
-                "'a, b' (or nothing).");
-    for (const auto &name : drop_names)
-      pressure_drop_boundaries.push_back(
-        context.boundaries.id(name, "Pressure drop boundaries` in `subsection Fluid"));
     prm.leave_subsection();
 
     // Boundary conditions, by name.
@@ -422,17 +346,7 @@ namespace vofdem
         if (t == FluidBoundary::outflow || t == FluidBoundary::pressure)
           pin_pressure = false;
         if (t == FluidBoundary::weak_no_slip)
-          {
-            has_weak_walls = true;
-            // The force is the residual at the boundary's velocity dofs, which a weakly
-            // imposed tangential velocity leaves zero.
-            check_input(id != force_boundary,
-                        "`Boundary = " + boundary_name +
-                          "` in `subsection Fluid / subsection Forces` has `Fluid = weak "
-                          "no-slip`: forces are measured on `no-slip` boundaries only; set "
-                          "`Fluid = no-slip` in `" +
-                          here + "`.");
-          }
+          has_weak_walls = true;
         prm.leave_subsection();
       }
     prm.leave_subsection();

@@ -1,5 +1,6 @@
 // NavierStokes<dim>: the fluid's statistics (iterations, energy, divergence, errors against
-// an exact solution, the force on a boundary, pressure probes, flow rates, pressure drop).
+// an exact solution) and what the postprocessors ask of it (the force on a boundary, p* at
+// points and its mean over boundaries, flow rates).
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/utilities.h>
@@ -163,124 +164,143 @@ namespace vofdem
         statistics.add("velocity_error_h1", std::sqrt(sums[3].value()));
         statistics.add("pressure_error_l2", std::sqrt(std::max(e_p2, 0.)));
       }
+  }
 
-    if (force_boundary != numbers::invalid_boundary_id)
+
+
+  template <int dim>
+  void
+  NavierStokes<dim>::measure_force(const types::boundary_id id, const std::string &where)
+  {
+    // The force is the residual at the boundary's velocity dofs, which a weakly imposed
+    // tangential velocity leaves zero.
+    const auto type = boundary_types.find(id);
+    if (type != boundary_types.end() && type->second == FluidBoundary::weak_no_slip)
       {
-        const char *axis = "xyz";
-        for (unsigned int d = 0; d < dim; ++d)
-          statistics.add(std::string("force_") + axis[d], last_force[d]);
-        const double scale =
-          2. / (reference_density * force_velocity * force_velocity * force_length);
-        statistics.add("drag_coefficient", scale * last_force[0]);
-        statistics.add("lift_coefficient", scale * last_force[1]);
+        const std::string name = context.boundaries.names.at(id);
+        throw InputError("`Boundary = " + name + "` in `" + where +
+                         "` has `Fluid = weak no-slip`: forces are measured on `no-slip` "
+                         "boundaries only; set `Fluid = no-slip` in `subsection Boundary "
+                         "conditions / subsection " +
+                         name + "`.");
       }
+    force_boundary = id;
+  }
 
+
+
+  template <int dim>
+  std::vector<double>
+  NavierStokes<dim>::pressure_at(const std::vector<Point<dim>> &points,
+                                 const std::string             &entry) const
+  {
     // p* at points: found by the rank that owns the cell around the point.
-    if (!pressure_points.empty())
+    std::vector<double> values;
+    for (const auto &point : points)
       {
-        std::vector<double> values;
-        for (const auto &point : pressure_points)
+        double value = 0;
+        int    found = 0;
+        try
           {
-            double value = 0;
-            int    found = 0;
-            try
+            const auto cell_and_point =
+              GridTools::find_active_cell_around_point(context.mapping, dof_handler, point);
+            if (cell_and_point.first.state() == IteratorState::valid &&
+                cell_and_point.first->is_locally_owned())
               {
-                const auto cell_and_point =
-                  GridTools::find_active_cell_around_point(context.mapping, dof_handler, point);
-                if (cell_and_point.first.state() == IteratorState::valid &&
-                    cell_and_point.first->is_locally_owned())
-                  {
-                    const Quadrature<dim> unit(
-                      GeometryInfo<dim>::project_to_unit_cell(cell_and_point.second));
-                    FEValues<dim>       point_values(context.mapping, *fe, unit, update_values);
-                    std::vector<double> pv(1);
-                    point_values.reinit(cell_and_point.first);
-                    point_values[pressure].get_function_values(present, pv);
-                    value = pv[0];
-                    found = 1;
-                  }
+                const Quadrature<dim> unit(
+                  GeometryInfo<dim>::project_to_unit_cell(cell_and_point.second));
+                FEValues<dim>       point_values(context.mapping, *fe, unit, update_values);
+                std::vector<double> pv(1);
+                point_values.reinit(cell_and_point.first);
+                point_values[pressure].get_function_values(present, pv);
+                value = pv[0];
+                found = 1;
               }
-            catch (...)
-              {}
-            const unsigned int me = dealii::Utilities::MPI::this_mpi_process(comm);
-            const unsigned int owner =
-              dealii::Utilities::MPI::min(found ? me : std::numeric_limits<unsigned int>::max(),
-                                          comm);
-            check_input(owner != std::numeric_limits<unsigned int>::max(),
-                        "A point of `Pressure points` in `subsection Fluid` lies outside the "
-                        "mesh; give points inside the domain.");
-            value = dealii::Utilities::MPI::broadcast(comm, value, owner);
-            values.push_back(value);
           }
-        for (unsigned int i = 0; i < values.size(); ++i)
-          statistics.add("pressure_" + std::to_string(i + 1), values[i]);
-        if (values.size() == 2)
-          statistics.add("pressure_difference", values[0] - values[1]);
+        catch (...)
+          {}
+        const unsigned int me = dealii::Utilities::MPI::this_mpi_process(comm);
+        const unsigned int owner =
+          dealii::Utilities::MPI::min(found ? me : std::numeric_limits<unsigned int>::max(), comm);
+        check_input(owner != std::numeric_limits<unsigned int>::max(),
+                    "A point of " + entry +
+                      " lies outside the mesh; give points inside the domain.");
+        values.push_back(dealii::Utilities::MPI::broadcast(comm, value, owner));
       }
+    return values;
+  }
 
-    // The drop of the mean p* between two boundaries.
-    if (pressure_drop_boundaries.size() == 2)
-      {
-        const QGauss<dim - 1> q_face(velocity_degree + 1);
-        FEFaceValues<dim>     face_values(context.mapping,
-                                      *fe,
-                                      q_face,
-                                      update_values | update_JxW_values);
-        std::vector<double>   pf(q_face.size());
-        std::vector<ExactSum> sums(4); // int p* and area, of each boundary
-        for (const auto &cell : dof_handler.active_cell_iterators())
-          if (cell->is_locally_owned() && cell->at_boundary())
-            for (const auto f : cell->face_indices())
-              if (cell->face(f)->at_boundary())
-                for (unsigned int b = 0; b < 2; ++b)
-                  if (cell->face(f)->boundary_id() == pressure_drop_boundaries[b])
-                    {
-                      face_values.reinit(cell, f);
-                      face_values[pressure].get_function_values(present, pf);
-                      for (unsigned int q = 0; q < q_face.size(); ++q)
-                        {
-                          sums[2 * b] += pf[q] * face_values.JxW(q);
-                          sums[2 * b + 1] += face_values.JxW(q);
-                        }
-                    }
-        ExactSum::reduce(sums, comm);
-        const double a = sums[1].value(), b = sums[3].value();
-        statistics.add("pressure_drop",
-                       (a > 0 ? sums[0].value() / a : 0.) - (b > 0 ? sums[2].value() / b : 0.));
-      }
 
-    // Flow rates through boundaries.
-    if (!flow_rate_boundaries.empty())
-      {
-        const QGauss<dim - 1>       q_face(velocity_degree + 1);
-        FEFaceValues<dim>           face_values(context.mapping,
-                                      *fe,
-                                      q_face,
-                                      update_values | update_normal_vectors |
-                                        update_quadrature_points | update_JxW_values);
-        std::vector<Tensor<1, dim>> uf(q_face.size());
-        std::vector<ExactSum>       rates(flow_rate_boundaries.size());
-        void_fraction.set_time(t.time);
-        for (const auto &cell : dof_handler.active_cell_iterators())
-          if (cell->is_locally_owned() && cell->at_boundary())
-            for (const auto f : cell->face_indices())
-              if (cell->face(f)->at_boundary())
-                for (unsigned int b = 0; b < flow_rate_boundaries.size(); ++b)
-                  if (cell->face(f)->boundary_id() == flow_rate_boundaries[b])
+
+  template <int dim>
+  std::vector<double>
+  NavierStokes<dim>::mean_boundary_pressure(const std::vector<types::boundary_id> &ids) const
+  {
+    const unsigned int    n = ids.size();
+    const QGauss<dim - 1> q_face(velocity_degree + 1);
+    FEFaceValues<dim> face_values(context.mapping, *fe, q_face, update_values | update_JxW_values);
+    std::vector<double>   pf(q_face.size());
+    std::vector<ExactSum> sums(2 * n); // int p* and area, of each boundary
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned() && cell->at_boundary())
+        for (const auto f : cell->face_indices())
+          if (cell->face(f)->at_boundary())
+            for (unsigned int b = 0; b < n; ++b)
+              if (cell->face(f)->boundary_id() == ids[b])
+                {
+                  face_values.reinit(cell, f);
+                  face_values[pressure].get_function_values(present, pf);
+                  for (unsigned int q = 0; q < q_face.size(); ++q)
                     {
-                      face_values.reinit(cell, f);
-                      face_values[velocities].get_function_values(present, uf);
-                      // alpha_f of the prm and of the grains
-                      fill_coefficients(cell, face_values.get_quadrature_points());
-                      for (unsigned int q = 0; q < q_face.size(); ++q)
-                        rates[b] += coefficients.void_fraction[q] *
-                                    (uf[q] * face_values.normal_vector(q)) * face_values.JxW(q);
+                      sums[2 * b] += pf[q] * face_values.JxW(q);
+                      sums[2 * b + 1] += face_values.JxW(q);
                     }
-        ExactSum::reduce(rates, comm);
-        for (unsigned int b = 0; b < flow_rate_boundaries.size(); ++b)
-          statistics.add("flow_rate_" + context.boundaries.names.at(flow_rate_boundaries[b]),
-                         rates[b].value());
+                }
+    ExactSum::reduce(sums, comm);
+    std::vector<double> means(n);
+    for (unsigned int b = 0; b < n; ++b)
+      {
+        const double area = sums[2 * b + 1].value();
+        means[b]          = area > 0 ? sums[2 * b].value() / area : 0.;
       }
+    return means;
+  }
+
+
+
+  template <int dim>
+  std::vector<double>
+  NavierStokes<dim>::flow_rates(const std::vector<types::boundary_id> &ids)
+  {
+    const QGauss<dim - 1>       q_face(velocity_degree + 1);
+    FEFaceValues<dim>           face_values(context.mapping,
+                                  *fe,
+                                  q_face,
+                                  update_values | update_normal_vectors | update_quadrature_points |
+                                    update_JxW_values);
+    std::vector<Tensor<1, dim>> uf(q_face.size());
+    std::vector<ExactSum>       rates(ids.size());
+    void_fraction.set_time(context.time.time);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned() && cell->at_boundary())
+        for (const auto f : cell->face_indices())
+          if (cell->face(f)->at_boundary())
+            for (unsigned int b = 0; b < ids.size(); ++b)
+              if (cell->face(f)->boundary_id() == ids[b])
+                {
+                  face_values.reinit(cell, f);
+                  face_values[velocities].get_function_values(present, uf);
+                  // alpha_f of the prm and of the grains
+                  fill_coefficients(cell, face_values.get_quadrature_points());
+                  for (unsigned int q = 0; q < q_face.size(); ++q)
+                    rates[b] += coefficients.void_fraction[q] *
+                                (uf[q] * face_values.normal_vector(q)) * face_values.JxW(q);
+                }
+    ExactSum::reduce(rates, comm);
+    std::vector<double> values(ids.size());
+    for (unsigned int b = 0; b < ids.size(); ++b)
+      values[b] = rates[b].value();
+    return values;
   }
 
 
@@ -292,9 +312,25 @@ namespace vofdem
   template void
   NavierStokes<2>::add_statistics(Statistics &);
   template void
+  NavierStokes<2>::measure_force(const types::boundary_id, const std::string &);
+  template std::vector<double>
+  NavierStokes<2>::pressure_at(const std::vector<Point<2>> &, const std::string &) const;
+  template std::vector<double>
+  NavierStokes<2>::mean_boundary_pressure(const std::vector<types::boundary_id> &) const;
+  template std::vector<double>
+  NavierStokes<2>::flow_rates(const std::vector<types::boundary_id> &);
+  template void
   NavierStokes<3>::find_force_dofs();
   template void
   NavierStokes<3>::compute_force();
   template void
   NavierStokes<3>::add_statistics(Statistics &);
+  template void
+  NavierStokes<3>::measure_force(const types::boundary_id, const std::string &);
+  template std::vector<double>
+  NavierStokes<3>::pressure_at(const std::vector<Point<3>> &, const std::string &) const;
+  template std::vector<double>
+  NavierStokes<3>::mean_boundary_pressure(const std::vector<types::boundary_id> &) const;
+  template std::vector<double>
+  NavierStokes<3>::flow_rates(const std::vector<types::boundary_id> &);
 } // namespace vofdem

@@ -143,7 +143,7 @@ namespace vofdem
         if (dim == 3)
           where << ", " << d.elevation_points[e][1];
         check_input(found > 0,
-                    "`Surface elevation points` in `subsection VOF`: the line at " + where.str() +
+                    d.elevation_entry + ": the line at " + where.str() +
                       " passes no cell of the mesh; give lines inside the domain.");
       }
 

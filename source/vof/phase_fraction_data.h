@@ -73,12 +73,13 @@ namespace vofdem
     double                                         void_fraction_value    = 1;
     std::map<dealii::types::boundary_id, FaceKind> boundary_kind;
     std::map<dealii::types::boundary_id, std::unique_ptr<dealii::FunctionParser<dim>>>
-                               boundary_alpha;
-    dealii::types::boundary_id front_boundary = dealii::numbers::invalid_boundary_id;
-    double                     front_origin   = 0;
-    // `Surface elevation points`: the horizontal coordinates of each vertical probe line,
-    // and per mesh the owned cells whose bounding box it crosses
+      boundary_alpha;
+    // What the postprocessors measure: the boundary of the front; the horizontal
+    // coordinates of each vertical line of the surface elevation (and the entry that names
+    // them), and per mesh the owned cells whose bounding box it crosses
+    dealii::types::boundary_id             front_boundary = dealii::numbers::invalid_boundary_id;
     std::vector<std::array<double, 2>>     elevation_points;
+    std::string                            elevation_entry;
     std::vector<std::vector<unsigned int>> elevation_cells;
     FluidSolver<dim>                      *fluid = nullptr;
 

@@ -68,37 +68,11 @@ namespace vofdem
                       Patterns::Integer(1, 10),
                       "Passes of cell average -> lumped Q1 projection that smooth alpha_1 "
                       "before its normal and curvature are taken.");
-    prm.declare_entry("Bubble statistics",
-                      "false",
-                      Patterns::Bool(),
-                      "Columns of the air region (alpha_1 < 1): bubble_area, its centre "
-                      "bubble_center_y (the last coordinate), rise_velocity (the mean of u "
-                      "there), circularity (perimeter of the circle of equal area over the "
-                      "perimeter: in 2D the length of the 0.5 contour of the Q1 projection "
-                      "alpha~, in 3D int |grad alpha~|).");
     prm.declare_entry("Continuity tolerance",
                       "1e-12",
                       Patterns::Double(),
                       "Relative tolerance of the CG solve that makes the face fluxes satisfy "
                       "continuity cell by cell (the water volume is conserved to about it).");
-    prm.declare_entry("Front boundary",
-                      "",
-                      Patterns::Anything(),
-                      "Boundary along which `front_position` is measured (the alpha_1 = 0.5 "
-                      "crossing farthest in +x, interpolated between cell centres); empty: "
-                      "no front.");
-    prm.declare_entry("Front origin",
-                      "0",
-                      Patterns::Double(),
-                      "x of the wall the front is measured from (m).");
-    prm.declare_entry("Surface elevation points",
-                      "",
-                      Patterns::Anything(),
-                      "Vertical lines along which the free-surface elevation is written "
-                      "(columns surface_elevation_1, _2, ...: the highest alpha_1 = 0.5 "
-                      "crossing, water below, interpolated between the centres of the cells "
-                      "the line passes): x in 2D, `x, y` in 3D, separated by `;`; empty: "
-                      "none.");
     prm.enter_subsection("Initial phase fraction");
     declare_function(prm, "0", "alpha_1 at t = 0, in [0, 1] (1 water, 0 air).");
     prm.leave_subsection();
@@ -176,30 +150,7 @@ namespace vofdem
     check_input(d.sigma >= 0,
                 "`Surface tension coefficient` in `" + where + "` is " +
                   prm.get("Surface tension coefficient") + ": it must be >= 0 (N/m).");
-    d.smoothing             = prm.get_integer("Curvature smoothing");
-    d.bubble                = prm.get_bool("Bubble statistics");
-    const std::string front = trim(prm.get("Front boundary"));
-    if (!front.empty())
-      d.front_boundary = context.boundaries.id(front, "Front boundary` in `" + where);
-    d.front_origin = prm.get_double("Front origin");
-    d.elevation_points.clear();
-    for (const auto &item : split_and_trim(prm.get("Surface elevation points"), ';'))
-      {
-        const auto            numbers = split_and_trim(item, ',');
-        std::array<double, 2> point{{0., 0.}};
-        bool                  good = numbers.size() == dim - 1;
-        for (unsigned int c = 0; good && c < dim - 1; ++c)
-          {
-            char *end = nullptr;
-            point[c]  = std::strtod(numbers[c].c_str(), &end);
-            good      = end != numbers[c].c_str() && *end == '\0' && std::isfinite(point[c]);
-          }
-        check_input(good,
-                    "`Surface elevation points` in `" + where + "`: '" + item + "' is not " +
-                      (dim == 2 ? "an x coordinate" : "a pair `x, y`") +
-                      " (the lines are vertical; separate them with `;`).");
-        d.elevation_points.push_back(point);
-      }
+    d.smoothing = prm.get_integer("Curvature smoothing");
     prm.enter_subsection("Initial phase fraction");
     d.initial = parse_function<dim>(prm, 1, where + " / subsection Initial phase fraction");
     prm.leave_subsection();

@@ -1,5 +1,5 @@
-// The phase fraction's statistics: water volume and its error, bounds, the error against an
-// exact solution, the bubble (area, centre, rise velocity, circularity), front, elevation.
+// The phase fraction's statistics (water volume and its error, bounds, the error against an
+// exact solution) and what the postprocessors ask of it (bubble, front, surface elevation).
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/utilities.h>
@@ -66,33 +66,73 @@ namespace vofdem
         ExactSum::reduce(error, context.mpi_communicator);
         statistics.add("phase_fraction_error_l1", error[0].value());
       }
-    if (d.bubble)
-      add_bubble_statistics(statistics);
-    if (d.front_boundary != numbers::invalid_boundary_id)
-      {
-        // The farthest alpha_1 = 0.5 crossing in +x between cells along the boundary.
-        double front = -std::numeric_limits<double>::max();
-        for (const unsigned int k : d.owned_cells)
-          if (d.on_front[k] && d.alpha[k] >= 0.5)
-            front = std::max(front, d.centroid[k][0]);
-        for (const auto &face : d.faces)
-          if (face.L != none && face.K_owned && d.on_front[face.K] && d.on_front[face.L] &&
-              std::abs(face.normal[0]) > 0.7)
-            {
-              unsigned int left = face.K, right = face.L;
-              if (d.centroid[left][0] > d.centroid[right][0])
-                std::swap(left, right);
-              const double a0 = d.alpha[left], a1 = d.alpha[right];
-              if (a0 >= 0.5 && a1 < 0.5)
-                front =
-                  std::max(front,
-                           d.centroid[left][0] +
-                             (a0 - 0.5) / (a0 - a1) * (d.centroid[right][0] - d.centroid[left][0]));
-            }
-        front = Utilities::MPI::max(front, context.mpi_communicator);
-        statistics.add("front_position",
-                       front == -std::numeric_limits<double>::max() ? 0. : front - d.front_origin);
-      }
+  }
+
+
+
+  template <int dim>
+  void
+  PhaseFraction<dim>::measure_bubble()
+  {
+    data->bubble = true;
+  }
+
+
+
+  template <int dim>
+  void
+  PhaseFraction<dim>::measure_front(const types::boundary_id boundary)
+  {
+    data->front_boundary = boundary;
+  }
+
+
+
+  template <int dim>
+  void
+  PhaseFraction<dim>::measure_surface_elevation(const std::vector<std::array<double, 2>> &lines,
+                                                const std::string                        &entry)
+  {
+    data->elevation_points = lines;
+    data->elevation_entry  = entry;
+  }
+
+
+
+  template <int dim>
+  double
+  PhaseFraction<dim>::front_position() const
+  {
+    const auto &d = *data;
+    // The farthest alpha_1 = 0.5 crossing in +x between cells along the boundary.
+    double front = -std::numeric_limits<double>::max();
+    for (const unsigned int k : d.owned_cells)
+      if (d.on_front[k] && d.alpha[k] >= 0.5)
+        front = std::max(front, d.centroid[k][0]);
+    for (const auto &face : d.faces)
+      if (face.L != none && face.K_owned && d.on_front[face.K] && d.on_front[face.L] &&
+          std::abs(face.normal[0]) > 0.7)
+        {
+          unsigned int left = face.K, right = face.L;
+          if (d.centroid[left][0] > d.centroid[right][0])
+            std::swap(left, right);
+          const double a0 = d.alpha[left], a1 = d.alpha[right];
+          if (a0 >= 0.5 && a1 < 0.5)
+            front = std::max(front,
+                             d.centroid[left][0] + (a0 - 0.5) / (a0 - a1) *
+                                                     (d.centroid[right][0] - d.centroid[left][0]));
+        }
+    return Utilities::MPI::max(front, context.mpi_communicator);
+  }
+
+
+
+  template <int dim>
+  std::vector<double>
+  PhaseFraction<dim>::surface_elevations() const
+  {
+    const auto         &d = *data;
+    std::vector<double> elevations;
     for (unsigned int e = 0; e < d.elevation_points.size(); ++e)
       {
         // The column of cells on the line, from all ranks, by height of the centres.
@@ -119,8 +159,9 @@ namespace vofdem
                   break;
                 }
             }
-        statistics.add("surface_elevation_" + std::to_string(e + 1), elevation);
+        elevations.push_back(elevation);
       }
+    return elevations;
   }
 
 
@@ -166,8 +207,8 @@ namespace vofdem
 
 
   template <int dim>
-  void
-  PhaseFraction<dim>::add_bubble_statistics(Statistics &statistics)
+  typename PhaseFraction<dim>::BubbleMetrics
+  PhaseFraction<dim>::bubble_metrics()
   {
     auto &d    = *data;
     using Cell = typename DoFHandler<dim>::active_cell_iterator;
@@ -227,20 +268,44 @@ namespace vofdem
     const double area = sums[0].value(), perimeter = sums[3].value();
     const double equal =
       dim == 2 ? 2 * std::sqrt(M_PI * area) : std::pow(M_PI, 1. / 3) * std::pow(6 * area, 2. / 3);
-    statistics.add("bubble_area", area);
-    statistics.add("bubble_center_y", area > 0 ? sums[1].value() / area : 0.);
-    statistics.add("rise_velocity", area > 0 ? sums[2].value() / area : 0.);
-    statistics.add("circularity", perimeter > 0 ? equal / perimeter : 0.);
+    BubbleMetrics bubble;
+    bubble.area          = area;
+    bubble.center_y      = area > 0 ? sums[1].value() / area : 0.;
+    bubble.rise_velocity = area > 0 ? sums[2].value() / area : 0.;
+    bubble.circularity   = perimeter > 0 ? equal / perimeter : 0.;
+    return bubble;
   }
 
 
 
   template void
   PhaseFraction<2>::add_statistics(Statistics &);
+  template PhaseFraction<2>::BubbleMetrics
+  PhaseFraction<2>::bubble_metrics();
   template void
-  PhaseFraction<2>::add_bubble_statistics(Statistics &);
+  PhaseFraction<2>::measure_bubble();
+  template void
+  PhaseFraction<2>::measure_front(const types::boundary_id);
+  template void
+  PhaseFraction<2>::measure_surface_elevation(const std::vector<std::array<double, 2>> &,
+                                              const std::string &);
+  template double
+  PhaseFraction<2>::front_position() const;
+  template std::vector<double>
+  PhaseFraction<2>::surface_elevations() const;
   template void
   PhaseFraction<3>::add_statistics(Statistics &);
+  template PhaseFraction<3>::BubbleMetrics
+  PhaseFraction<3>::bubble_metrics();
   template void
-  PhaseFraction<3>::add_bubble_statistics(Statistics &);
+  PhaseFraction<3>::measure_bubble();
+  template void
+  PhaseFraction<3>::measure_front(const types::boundary_id);
+  template void
+  PhaseFraction<3>::measure_surface_elevation(const std::vector<std::array<double, 2>> &,
+                                              const std::string &);
+  template double
+  PhaseFraction<3>::front_position() const;
+  template std::vector<double>
+  PhaseFraction<3>::surface_elevations() const;
 } // namespace vofdem

@@ -1,6 +1,8 @@
 // The void fraction alpha_f of the unresolved CFD-DEM coupling (seed eqs. 3-6), from the grains.
 #pragma once
 
+#include <deal.II/base/tensor.h>
+
 #include <vofdem/core/physics.h>
 
 #include <memory>
@@ -119,6 +121,18 @@ namespace vofdem
      */
     void
     indicator(dealii::Vector<float> &values) const;
+
+    /** The column that the `bed statistics` postprocessor measures: up (along -g, the
+        DEM's), and from the mesh of the run's start the lowest point along it and the
+        cross-section (the volume over the height: a prismatic column). */
+    struct BedColumn
+    {
+      dealii::Tensor<1, dim> up;
+      double                 bottom = 0, cross_section = 0;
+    };
+
+    BedColumn
+    bed_column() const;
 
   private:
     /** The largest grain, the filter length, the unresolved checks and the bed's geometry

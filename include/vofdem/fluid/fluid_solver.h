@@ -8,6 +8,7 @@
 #include <vofdem/core/physics.h>
 
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace dealii
@@ -82,7 +83,7 @@ namespace vofdem
     virtual void
     add_coefficient_source(std::shared_ptr<const CoefficientSource<dim>> source) = 0;
 
-    /** `subsection Fluid` and its postprocessing entries. */
+    /** `subsection Fluid`. */
     static void
     declare_parameters(dealii::ParameterHandler &prm);
 
@@ -136,5 +137,36 @@ namespace vofdem
     /** Velocity and reduced pressure p* = p - rho_ref g.(x - x_ref), with ghosts. */
     virtual const dealii::TrilinosWrappers::MPI::Vector &
     get_solution() const = 0;
+
+    // What the postprocessors measure (source/postprocess/): each query is collective and
+    // gives every rank the same numbers.
+
+    /**
+     * Measure the force on the boundary `id` after every solve, on the mesh and with the
+     * coefficients of the step just solved: minus the weak momentum residual tested with
+     * the boundary's shape functions (a volume integral, accurate to the solution's order).
+     * Before setup_dofs() (Postprocessor::connect()). InputError, naming `Boundary` in
+     * `where`, if the boundary's condition leaves the residual there zero (`weak no-slip`).
+     */
+    virtual void
+    measure_force(const dealii::types::boundary_id id, const std::string &where) = 0;
+
+    /** The force of the last solve on the boundary of measure_force() (0 before the first). */
+    virtual dealii::Tensor<1, dim>
+    boundary_force() const = 0;
+
+    /** p* at each point, from the rank owning the cell around it; InputError, naming
+        `entry`, for a point outside the mesh. */
+    virtual std::vector<double>
+    pressure_at(const std::vector<dealii::Point<dim>> &points, const std::string &entry) const = 0;
+
+    /** The mean of p* over each boundary (0 for one without faces). */
+    virtual std::vector<double>
+    mean_boundary_pressure(const std::vector<dealii::types::boundary_id> &ids) const = 0;
+
+    /** The flow rate int alpha_f u.n through each boundary (m^3/s, per unit depth in 2D),
+        with alpha_f of the prm and of the grains. */
+    virtual std::vector<double>
+    flow_rates(const std::vector<dealii::types::boundary_id> &ids) = 0;
   };
 } // namespace vofdem

@@ -1,10 +1,14 @@
 // The water phase fraction alpha_1 of the free surface (seed eq. 3): conservative, bounded VOF.
 #pragma once
 
+#include <deal.II/base/types.h>
+
 #include <vofdem/core/physics.h>
 
+#include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace dealii
 {
@@ -120,11 +124,54 @@ namespace vofdem
     void
     interface_band(const unsigned int band, dealii::Vector<float> &indicator) const;
 
-  private:
-    /** bubble_area, bubble_center_y, rise_velocity, circularity. */
-    void
-    add_bubble_statistics(Statistics &statistics);
+    // What the free-surface postprocessors measure (source/postprocess/). Ask before
+    // setup_dofs() (Postprocessor::connect()): the data of each mesh are built with it.
 
+    /** Prepare bubble_metrics() (the Q1 projection alpha~ of alpha_1 on each mesh). */
+    void
+    measure_bubble();
+
+    /** Prepare front_position() along the boundary `boundary`. */
+    void
+    measure_front(const dealii::types::boundary_id boundary);
+
+    /** Prepare surface_elevations() along vertical lines at the horizontal coordinates
+        `lines` (x; `x, y` in 3D); `entry` names them in the InputError of a line that
+        passes no cell of the mesh. */
+    void
+    measure_surface_elevation(const std::vector<std::array<double, 2>> &lines,
+                              const std::string                        &entry);
+
+    /** The air region (alpha_1 < 1). */
+    struct BubbleMetrics
+    {
+      /** int (1 - alpha_1) (m^2 in 2D, m^3 in 3D). */
+      double area = 0;
+      /** Its centre's last coordinate, and the mean of the last velocity component there. */
+      double center_y = 0, rise_velocity = 0;
+      /** The perimeter of the circle (sphere) of equal area over the perimeter: in 2D the
+          length of the 0.5 contour of alpha~, in 3D int |grad alpha~|. */
+      double circularity = 0;
+    };
+
+    /** Collective; after measure_bubble(). */
+    BubbleMetrics
+    bubble_metrics();
+
+    /** Collective: the alpha_1 = 0.5 crossing farthest in +x between the cells along the
+        boundary of measure_front() (interpolated between cell centres), or
+        -std::numeric_limits<double>::max() if there is none. */
+    double
+    front_position() const;
+
+    /** Collective: on each line of measure_surface_elevation(), the highest alpha_1 = 0.5
+        crossing with water below (interpolated between the centres of the cells the line
+        passes); a column all of water gives its highest centre, one without water its
+        lowest. */
+    std::vector<double>
+    surface_elevations() const;
+
+  private:
     struct Data;
     SimulationContext<dim> context;
     std::unique_ptr<Data>  data;
