@@ -36,10 +36,11 @@ vofdem_restart_test(postprocess/bed_restart_np2 PRM postprocess/bed_restart.prm 
   SPLIT_STEP 600 FILES bed_profile.csv)
 
 # Schedules of their own: forces every step, the pressure probes every 0.05 s, the flow
-# rates every 0.03 s (tests/postprocess/intervals.prm); stopped off both schedules and
-# resumed, statistics.csv bit for bit as the unbroken run's.
+# rates every 0.03 s (tests/postprocess/intervals.prm); stopped at the checkpoint of step 10
+# (t = 0.1187 s, off both schedules) and resumed, statistics.csv bit for bit as the unbroken
+# run's.
 vofdem_restart_test(postprocess/intervals_restart PRM postprocess/intervals.prm RANKS 1
-  SPLIT_STEP 7)
+  SPLIT_STEP 10)
 
 # Bad input: a bed profile needs grains.
 vofdem_error_test(postprocess/bed_profile_without_particles
