@@ -72,5 +72,12 @@ vofdem_error_test(bad_input/load_balancing_negative_contact_weight PRM bad_input
 vofdem_error_test(bad_input/fluid_weak_no_slip_penalty_zero PRM bad_input/fluid_weak_no_slip_penalty_zero.prm MESSAGE "`Weak no-slip penalty`" "must be > 0")
 vofdem_error_test(bad_input/fluid_force_on_weak_no_slip PRM bad_input/fluid_force_on_weak_no_slip.prm MESSAGE "`Boundary = top`" "subsection Forces" "Fluid = no-slip")
 # The coupling's force models: a name no model is registered under is refused with the allowed ones.
-vofdem_error_test(bad_input/coupling_unknown_force PRM bad_input/coupling_unknown_force.prm MESSAGE "entry named Forces" "pressure gradient|virtual mass|viscous")
-vofdem_error_test(bad_input/coupling_unknown_lift PRM bad_input/coupling_unknown_lift.prm MESSAGE "entry named Lift model" "none|constant")
+vofdem_error_test(bad_input/coupling_unknown_force PRM bad_input/coupling_unknown_force.prm MESSAGE "entry named Forces" "pressure gradient|saffman-mei|virtual mass|viscous")
+vofdem_error_test(bad_input/coupling_unknown_lift PRM bad_input/coupling_unknown_lift.prm MESSAGE "entry named Lift model" "none|chepil|constant|zanke")
+# The bed's turbulence (seed eqs. 8-13): a negative prefactor or ratio, h/d <= 1, a bed lift
+# without a fluid or without gravity (no direction where grad alpha_f vanishes).
+vofdem_error_test(bad_input/coupling_zanke_negative_prefactor PRM bad_input/coupling_zanke_negative_prefactor.prm MESSAGE "`Prefactor` in `subsection Coupling / subsection Zanke lift` must not be negative")
+vofdem_error_test(bad_input/coupling_chepil_negative_ratio PRM bad_input/coupling_chepil_negative_ratio.prm MESSAGE "`Lift to drag ratio` in `subsection Coupling / subsection Chepil lift` must not be negative")
+vofdem_error_test(bad_input/coupling_depth_ratio PRM bad_input/coupling_depth_ratio.prm MESSAGE "`Depth to diameter ratio`" "must be larger than 1")
+vofdem_error_test(bad_input/coupling_lift_without_fluid PRM bad_input/coupling_lift_without_fluid.prm MESSAGE "the scene has no fluid")
+vofdem_error_test(bad_input/coupling_lift_without_gravity PRM bad_input/coupling_lift_without_gravity.prm MESSAGE "needs a `Gravity`")

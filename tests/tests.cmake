@@ -11,6 +11,11 @@ vofdem_unit_test(grid_sum RANKS 2)
 vofdem_unit_test(weir_mesh)
 vofdem_unit_test(dem_contact)
 vofdem_unit_test(drag_laws)
+# Zanke (seed eqs. 9-10) against the independent Python evaluation zanke_reference.py (both
+# solve eq. 9 to ~1e-15; printed to 13 digits): 1e-11 relative.
+vofdem_unit_test(zanke TOLERANCES "-2 -r 1e-11 -a 1e-15")
+vofdem_unit_test(zanke_statistics)
+vofdem_unit_test(lift_models)
 
 # --- scenes --------------------------------------------------------------------------
 # The default scene (prm/default.prm) as shipped, and on 2 ranks. Its mesh coarsens

@@ -121,7 +121,13 @@ namespace vofdem
         d.planes.emplace_back(point, normal);
       }
 
-    auto *fluid = context.template find<FluidSolver<dim>>();
+    auto      *fluid = context.template find<FluidSolver<dim>>();
+    const bool bed_models =
+      d.needs.fluid_fraction_gradient || d.needs.bed_turbulence || d.needs.velocity_gradient;
+    check_input(fluid != nullptr || !bed_models,
+                "`Lift model`, `Drag fluctuation = zanke` and `saffman-mei` in `Forces` of "
+                "`subsection Coupling` act through the fluid's flow at the grains: the scene "
+                "has no fluid (enable `subsection Fluid`) or set them to `none`.");
     if (fluid == nullptr)
       return;
     // The forces read the fluid's constants (a constant density and viscosity).
@@ -140,6 +146,10 @@ namespace vofdem
     d.fluid_constants.viscosity         = d.mu;
     d.fluid_constants.reference_density = d.rho_ref;
     d.fluid_constants.gravity           = d.gravity;
+    check_input(!d.needs.fluid_fraction_gradient || d.gravity.norm() > 0,
+                "The bed's lift of `Lift model` in `subsection Coupling` points out of the bed, "
+                "along grad alpha_f, and against gravity where alpha_f is uniform: it needs a "
+                "`Gravity` (in `subsection Fluid` and `subsection DEM`) that is not zero.");
     check_input(constants.stress_form,
                 "`subsection Coupling` makes the void fraction vary: set `Viscous term = "
                 "stress` in `subsection Fluid` (the `laplacian` form needs a constant one).");

@@ -20,9 +20,11 @@
 
 #include <vofdem/coupling/grain_force.h>
 #include <vofdem/coupling/void_fraction.h>
+#include <vofdem/coupling/zanke_turbulence.h>
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <utility>
@@ -77,6 +79,46 @@ namespace vofdem
       finish_projection(exchange);
       for (unsigned int m = 0; m < dim; ++m)
         finish_projection(exchange_velocity[m]);
+      if (reaction)
+        {
+          for (unsigned int m = 0; m < dim; ++m)
+            exchange_force[m] = 0;
+          for (const unsigned int c : touched)
+            {
+              std::copy(dofs.begin() + c * n_dofs,
+                        dofs.begin() + (c + 1) * n_dofs,
+                        cell_dofs.begin());
+              for (unsigned int m = 0; m < dim; ++m)
+                {
+                  for (unsigned int j = 0; j < n_dofs; ++j)
+                    {
+                      local[j] = accumulated_force[(c * dim + m) * n_dofs + j];
+                      accumulated_force[(c * dim + m) * n_dofs + j] = 0;
+                    }
+                  constraints.distribute_local_to_global(local, cell_dofs, exchange_force[m]);
+                }
+            }
+          for (unsigned int m = 0; m < dim; ++m)
+            finish_projection(exchange_force[m]);
+        }
+    }
+
+    /** Add the force F of a grain on the fluid's exchange (the reaction -F of the lift
+        models, spread with the weights of its volume), if `reaction`. */
+    void
+    accumulate_reaction(const unsigned int g, const dealii::Tensor<1, dim> &f)
+    {
+      const unsigned int n_dofs = fe.n_dofs_per_cell();
+      if (accumulated_force.size() != accumulated.size() / (dim + 1) * dim)
+        accumulated_force.assign(accumulated.size() / (dim + 1) * dim, 0.);
+      for (unsigned int e = grain_offset[g]; e < grain_offset[g + 1]; ++e)
+        {
+          const double *b   = &grain_weight[e * n_dofs];
+          double       *acc = &accumulated_force[grain_cell[e] * dim * n_dofs];
+          for (unsigned int m = 0; m < dim; ++m)
+            for (unsigned int j = 0; j < n_dofs; ++j)
+              acc[m * n_dofs + j] += f[m] * b[j];
+        }
     }
 
     /** Add a grain's gamma and gamma u_p to `accumulated` with the weights that spread its
@@ -131,42 +173,82 @@ namespace vofdem
     std::vector<std::unique_ptr<GrainForce<dim>>> forces;
     /** Their sums over this rank's grains in the last force computation. */
     std::vector<dealii::Tensor<1, dim>> force_sums;
-    GrainForceNeeds                     needs;
-    FluidAtGrains<dim>                  fluid_constants;
+    /** Per model: 1 if the fluid feels minus its force (GrainForce::reacts_on_fluid()). */
+    std::vector<char> reacts;
+    /** Any model reacts and `Two-way`: the fluid gets the explicit exchange force. */
+    bool reaction = false;
+    /** The slot of the reacting forces' sum on a grain of its last force computation
+        (spread again where the grain is at the next fluid step), if `reaction`. */
+    unsigned int reaction_slot = 0;
+    /** Zanke's bed turbulence (seed eqs. 8-10) and whether the forces need it. */
+    ZankeTurbulence<dim> turbulence;
+    /** The slot of the bed-surface flag (1: the grain feels the bed's turbulence and lift),
+        if a model uses the bed. */
+    unsigned int bed_surface_slot = dealii::numbers::invalid_unsigned_int;
+    /** `Bed surface grains = void fraction band`: the surface is where alpha_f at the grain
+        lies in bed_alpha_range; else every grain. `Drag void fraction` (0: off). */
+    bool                  bed_band        = false;
+    std::array<double, 2> bed_alpha_range = {{0, 1}};
+    double                bed_drag_alpha  = 0;
+    GrainForceNeeds       needs;
+    FluidAtGrains<dim>    fluid_constants;
     /** The arrays of one cell's grains (scratch, kept to avoid allocations). */
     struct Batch
     {
-      std::vector<double>                 diameter, volume, void_fraction, drag_coefficient;
+      std::vector<double> diameter, volume, void_fraction, drag_coefficient, random_normal,
+        rms_ratio, intensity, bed_surface;
       std::vector<dealii::Tensor<1, dim>> velocity, fluid_velocity, pressure_gradient,
-        stress_divergence, force, total;
-      std::vector<double *> properties;
+        stress_divergence, fluid_fraction_gradient, force, total, reaction;
+      std::vector<dealii::Tensor<2, dim>> velocity_gradient;
+      std::vector<double *>               properties;
+      std::vector<std::uint64_t>          id;
 
       void
       resize(const unsigned int n)
       {
-        for (auto *v : {&diameter, &volume, &void_fraction, &drag_coefficient})
+        for (auto *v : {&diameter,
+                        &volume,
+                        &void_fraction,
+                        &drag_coefficient,
+                        &random_normal,
+                        &rms_ratio,
+                        &intensity,
+                        &bed_surface})
           v->resize(n);
-        for (auto *v :
-             {&velocity, &fluid_velocity, &pressure_gradient, &stress_divergence, &force, &total})
+        for (auto *v : {&velocity,
+                        &fluid_velocity,
+                        &pressure_gradient,
+                        &stress_divergence,
+                        &fluid_fraction_gradient,
+                        &force,
+                        &total,
+                        &reaction})
           v->resize(n);
+        velocity_gradient.resize(n);
         properties.resize(n);
+        id.resize(n);
       }
 
       GrainBatch<dim>
       view()
       {
         GrainBatch<dim> b;
-        b.n                 = diameter.size();
-        b.diameter          = diameter.data();
-        b.volume            = volume.data();
-        b.void_fraction     = void_fraction.data();
-        b.velocity          = velocity.data();
-        b.fluid_velocity    = fluid_velocity.data();
-        b.pressure_gradient = pressure_gradient.data();
-        b.stress_divergence = stress_divergence.data();
-        b.properties        = properties.data();
-        b.drag_coefficient  = drag_coefficient.data();
-        b.force             = force.data();
+        b.n                       = diameter.size();
+        b.diameter                = diameter.data();
+        b.volume                  = volume.data();
+        b.void_fraction           = void_fraction.data();
+        b.velocity                = velocity.data();
+        b.fluid_velocity          = fluid_velocity.data();
+        b.pressure_gradient       = pressure_gradient.data();
+        b.stress_divergence       = stress_divergence.data();
+        b.fluid_fraction_gradient = fluid_fraction_gradient.data();
+        b.velocity_gradient       = velocity_gradient.data();
+        b.random_normal           = random_normal.data();
+        b.rms_ratio               = rms_ratio.data();
+        b.bed_surface             = bed_surface.data();
+        b.properties              = properties.data();
+        b.drag_coefficient        = drag_coefficient.data();
+        b.force                   = force.data();
         return b;
       }
     } batch;
@@ -198,6 +280,10 @@ namespace vofdem
     dealii::LinearAlgebra::distributed::Vector<double>                  exchange;
     std::array<dealii::LinearAlgebra::distributed::Vector<double>, dim> exchange_velocity,
       projected;
+    /** Q1 fields, by component, of the explicit exchange (N/m^3): the reacting forces on the
+        grains (the lift models) spread with the grains' kernels; the fluid feels minus it. */
+    std::array<dealii::LinearAlgebra::distributed::Vector<double>, dim> exchange_force;
+    std::vector<double> accumulated_force; // per cell, component and dof, before assembly
     /** div tau of the fluid, reconstructed on the Q1 field (weak form, lumped mass), by
         component, for the viscous force V_p div tau on the grains. */
     std::array<dealii::LinearAlgebra::distributed::Vector<double>, dim> stress_divergence;

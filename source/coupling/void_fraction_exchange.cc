@@ -54,7 +54,7 @@ namespace vofdem
         if (rate)
           fe_values.get_function_values(d.fluid_fraction_old, alpha_old);
         std::vector<double>                  k(points.size());
-        std::array<std::vector<double>, dim> ku;
+        std::array<std::vector<double>, dim> ku, kf;
         if (d.two_way)
           {
             fe_values.get_function_values(d.exchange, k);
@@ -64,6 +64,12 @@ namespace vofdem
                 fe_values.get_function_values(d.exchange_velocity[c], ku[c]);
               }
           }
+        if (d.reaction)
+          for (unsigned int c = 0; c < dim; ++c)
+            {
+              kf[c].resize(points.size());
+              fe_values.get_function_values(d.exchange_force[c], kf[c]);
+            }
         for (unsigned int q = 0; q < points.size(); ++q)
           {
             const bool clipped = alpha[q] < d.alpha_min;
@@ -81,6 +87,10 @@ namespace vofdem
                 for (unsigned int c = 0; c < dim; ++c)
                   coefficients.particle_velocity[q][c] += ku[c][q] / k[q];
               }
+            // the reaction of the lift models (seed eq. 6), explicit
+            if (d.reaction)
+              for (unsigned int c = 0; c < dim; ++c)
+                coefficients.force[q][c] -= kf[c][q];
           }
       }
 
@@ -127,6 +137,13 @@ namespace vofdem
             for (unsigned int c = 0; c < dim; ++c)
               up[c] = props[velocity + c];
             d.accumulate_exchange(g, props[d.exchange_coefficient_slot], up);
+            if (d.reaction)
+              {
+                Tensor<1, dim> f;
+                for (unsigned int c = 0; c < dim; ++c)
+                  f[c] = props[d.reaction_slot + c];
+                d.accumulate_reaction(g, f);
+              }
             ++g;
           }
       }

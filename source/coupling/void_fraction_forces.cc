@@ -135,11 +135,15 @@ namespace vofdem
 
     // Drag, -V_p grad p and the kernel-spread exchange K_pf, K_pf u_p.
     std::vector<Point<dim>>     unit;
-    std::vector<Tensor<1, dim>> u, grad_p;
+    std::vector<Tensor<1, dim>> u, grad_p, grad_alpha;
+    std::vector<Tensor<2, dim>> grad_u_at;
     std::vector<double>         alpha;
     d.exchange_sum = Tensor<1, dim>();
     d.force_sums.assign(d.forces.size(), Tensor<1, dim>());
     d.fluid_constants.time = context.time.time;
+    d.fluid_constants.step = context.time.step;
+    const bool   bed       = d.needs.bed_turbulence || d.needs.fluid_fraction_gradient;
+    const bool   fluctuate = d.turbulence.fluctuates_drag();
     unsigned int g         = 0; // grain, in the order of compute()
     for (const auto &cell : fluid_dofs.active_cell_iterators())
       {
@@ -161,13 +165,27 @@ namespace vofdem
         if (!d.filtered)
           fv[velocities].get_function_values(solution, u);
         fv[pressure].get_function_gradients(solution, grad_p);
+        if (d.needs.velocity_gradient)
+          {
+            grad_u_at.resize(n);
+            fv[velocities].get_function_gradients(solution, grad_u_at);
+          }
         const typename DoFHandler<dim>::active_cell_iterator vf_cell(&context.triangulation,
                                                                      cell->level(),
                                                                      cell->index(),
                                                                      &d.dof_handler);
-        FEValues<dim> fa(context.mapping, d.fe, at_grains, update_values);
+        FEValues<dim>                                        fa(context.mapping,
+                         d.fe,
+                         at_grains,
+                         d.needs.fluid_fraction_gradient ? update_values | update_gradients :
+                                                                                                  update_values);
         fa.reinit(vf_cell);
         fa.get_function_values(d.fluid_fraction, alpha);
+        if (d.needs.fluid_fraction_gradient)
+          {
+            grad_alpha.resize(n);
+            fa.get_function_gradients(d.fluid_fraction, grad_alpha);
+          }
         // The fluid at the cell's grains, as arrays for the force models.
         auto &b = d.batch;
         b.resize(n);
@@ -202,8 +220,40 @@ namespace vofdem
             b.pressure_gradient[k] = grad_p[k];
             b.void_fraction[k]     = std::max(alpha[k], d.alpha_min);
             b.total[k]             = Tensor<1, dim>();
+            if (d.reaction)
+              b.reaction[k] = Tensor<1, dim>();
+            if (d.needs.fluid_fraction_gradient)
+              b.fluid_fraction_gradient[k] = grad_alpha[k];
+            if (d.needs.velocity_gradient)
+              b.velocity_gradient[k] = grad_u_at[k];
+            if (bed)
+              {
+                // the grains of the bed surface (doc/models.md): all, or those whose alpha_f
+                // lies in the band of `subsection Bed surface`; there the seed's alpha_f of the
+                // mean drag if `Drag void fraction` > 0
+                const bool surface = !d.bed_band || (alpha[k] >= d.bed_alpha_range[0] &&
+                                                     alpha[k] <= d.bed_alpha_range[1]);
+                b.bed_surface[k]   = surface ? 1. : 0.;
+                if (surface && d.bed_drag_alpha > 0)
+                  b.void_fraction[k] = std::max(d.bed_drag_alpha, d.alpha_min);
+              }
+            if (d.needs.bed_turbulence)
+              b.id[k] = particle.get_id();
             ++k;
           }
+        // Zanke's n and u'_rms/u* of the grains (seed eqs. 8-10), for the drag fluctuation
+        // and the `zanke` lift.
+        if (d.needs.bed_turbulence)
+          d.turbulence.fill(d.fluid_constants,
+                            n,
+                            b.id.data(),
+                            b.diameter.data(),
+                            b.velocity.data(),
+                            b.fluid_velocity.data(),
+                            b.bed_surface.data(),
+                            b.random_normal.data(),
+                            b.rms_ratio.data(),
+                            b.intensity.data());
 
         // Each model's force, summed in the models' fixed order: the drag first (its gamma
         // is known to the others), then `Lift model`, then the list `Forces`.
@@ -211,11 +261,21 @@ namespace vofdem
         for (unsigned int m = 0; m < d.forces.size(); ++m)
           {
             d.forces[m]->compute(d.fluid_constants, batch);
+            if (m == 0 && fluctuate) // eq. 8 on the drag, before the lift reads |F_D|
+              d.turbulence.fluctuate(n,
+                                     b.random_normal.data(),
+                                     b.intensity.data(),
+                                     b.bed_surface.data(),
+                                     b.drag_coefficient.data(),
+                                     b.force.data());
             for (unsigned int j = 0; j < n; ++j)
               {
                 b.total[j] += b.force[j];
                 d.force_sums[m] += b.force[j];
               }
+            if (d.reaction && d.reacts[m])
+              for (unsigned int j = 0; j < n; ++j)
+                b.reaction[j] += b.force[j];
           }
 
         for (unsigned int j = 0; j < n; ++j, ++g)
@@ -240,8 +300,16 @@ namespace vofdem
               }
             props[d.drag_coefficient_slot]     = d.updated ? gamma : 0.;
             props[d.exchange_coefficient_slot] = gamma;
+            if (bed)
+              props[d.bed_surface_slot] = b.bed_surface[j];
             // The exchange at this solution, for the momentum balance.
             d.accumulate_exchange(g, gamma, up);
+            if (d.reaction)
+              {
+                for (unsigned int c = 0; c < dim; ++c)
+                  props[d.reaction_slot + c] = b.reaction[j][c];
+                d.accumulate_reaction(g, b.reaction[j]);
+              }
           }
       }
     AssertDimension(g + 1, d.grain_offset.size());
@@ -277,6 +345,33 @@ namespace vofdem
                 for (unsigned int m = 0; m < dim; ++m)
                   d.exchange_sum[m] += (k_q[q] * u_cell[q][m] - ku_q[m][q]) * fc.JxW(q);
             }
+        // The explicit part, the lift models' forces spread (the fluid feels minus it).
+        if (d.reaction)
+          for (const auto &cell : fluid_dofs.active_cell_iterators())
+            if (cell->is_locally_owned())
+              {
+                const typename DoFHandler<dim>::active_cell_iterator vf_cell(&context.triangulation,
+                                                                             cell->level(),
+                                                                             cell->index(),
+                                                                             &d.dof_handler);
+                bool                                                 any = false;
+                for (unsigned int m = 0; m < dim && !any; ++m)
+                  {
+                    vf_cell->get_dof_values(d.exchange_force[m], k_dofs.begin(), k_dofs.end());
+                    for (const double v : k_dofs)
+                      any = any || v != 0;
+                  }
+                if (!any)
+                  continue;
+                fc.reinit(cell);
+                fq.reinit(vf_cell);
+                for (unsigned int m = 0; m < dim; ++m)
+                  {
+                    fq.get_function_values(d.exchange_force[m], k_q);
+                    for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
+                      d.exchange_sum[m] += k_q[q] * fc.JxW(q);
+                  }
+              }
       }
   }
 

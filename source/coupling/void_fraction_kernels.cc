@@ -172,6 +172,7 @@ namespace vofdem
         d.exchange_velocity[c].reinit(d.lumped_mass);
         d.projected[c].reinit(d.lumped_mass);
         d.stress_divergence[c].reinit(d.lumped_mass);
+        d.exchange_force[c].reinit(d.lumped_mass);
       }
     d.cell_of_active.assign(context.triangulation.n_active_cells(), {0, 0});
     for (const auto &cell : context.triangulation.active_cell_iterators())
@@ -211,6 +212,7 @@ namespace vofdem
     d.boxes.assign(n_cells, BoundingBox<dim>());
     d.around.assign(n_cells, {});
     d.accumulated.assign(n_cells * n_dofs * (dim + 1), 0.);
+    d.accumulated_force.assign(d.reaction ? n_cells * n_dofs * dim : 0, 0.);
     d.in_front.assign(n_cells * Data::n_q, 1.);
     d.touched_flag.assign(n_cells, 0);
     d.tensor_cell.assign(n_cells, 0);

@@ -3,6 +3,8 @@
 
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/parameters.h>
+#include <vofdem/particles/particle_system.h>
+#include <vofdem/particles/slots.h>
 
 #include "void_fraction_data.h"
 #include <sstream>
@@ -48,6 +50,34 @@ namespace vofdem
                       "The fluid's forces on each grain besides drag and lift, summed in a "
                       "fixed order whatever the order of the list (doc/models.md): " +
                         GrainForceRegistry<dim>::instance().documentation());
+    ZankeTurbulence<dim>::declare_parameters(prm);
+    prm.enter_subsection("Bed surface");
+    prm.declare_entry("Bed surface grains",
+                      "all",
+                      Patterns::Selection("all|void fraction band"),
+                      "The grains that feel the bed's turbulence (`Drag fluctuation`, the "
+                      "`chepil` and `zanke` lift; particle output `bed_surface`): `all`, or "
+                      "`void fraction band`, those whose alpha_f at the centre lies in "
+                      "[`Minimum void fraction`, `Maximum void fraction`] (above the packed "
+                      "bed's, below a carried grain's; works on a flat bed and in a scour hole).");
+    prm.declare_entry("Minimum void fraction",
+                      "0.5",
+                      Patterns::Double(0., 1.),
+                      "The band's lower end: grains deeper in the bed (lower alpha_f) are not "
+                      "at its surface.");
+    prm.declare_entry("Maximum void fraction",
+                      "0.9",
+                      Patterns::Double(0., 1.),
+                      "The band's upper end: grains in nearly clear fluid are carried, not at "
+                      "the bed surface.");
+    prm.declare_entry("Drag void fraction",
+                      "0",
+                      Patterns::Double(0., 1.),
+                      "If > 0, the mean drag of a bed-surface grain takes this alpha_f in place "
+                      "of its own (the seed takes 0.5, its workaround for a smeared alpha_f); 0: "
+                      "its own alpha_f (the default: the kernel's alpha_f conserves the grains' "
+                      "volume and matches the fluid's).");
+    prm.leave_subsection();
     // each model's own subsection
     DragModelRegistry<dim>::instance().declare_all_parameters(prm);
     LiftModelRegistry<dim>::instance().declare_all_parameters(prm);
@@ -125,14 +155,36 @@ namespace vofdem
         if (std::find(chosen.begin(), chosen.end(), name) != chosen.end())
           forces.push_back(GrainForceRegistry<dim>::instance().create(name, "Forces"));
       data->needs = GrainForceNeeds();
+      data->reacts.clear();
       for (auto &f : forces)
         {
           f->parse_parameters(prm);
           f->set_slots(data->added_mass_slot, data->previous_velocity_slot);
-          data->needs.pressure_gradient |= f->needs().pressure_gradient;
-          data->needs.stress_divergence |= f->needs().stress_divergence;
+          data->needs |= f->needs();
+          data->reacts.push_back(f->reacts_on_fluid());
         }
+      data->turbulence.parse_parameters(prm);
+      if (data->turbulence.fluctuates_drag())
+        data->needs.bed_turbulence = true;
     }
+    // The reaction of the lift models on the fluid (seed eq. 6), the forces of their last
+    // computation in a slot; the bed-surface flag of the bed's models, for the output.
+    data->reaction =
+      data->two_way && std::find(data->reacts.begin(), data->reacts.end(), 1) != data->reacts.end();
+    if (data->reaction && !particles->layout().has(slots::reaction_force))
+      data->reaction_slot = particles->layout().add(slots::reaction_force, dim, true);
+    if ((data->needs.bed_turbulence || data->needs.fluid_fraction_gradient) &&
+        !particles->layout().has(slots::bed_surface))
+      data->bed_surface_slot = particles->layout().add(slots::bed_surface, 1, false);
+    prm.enter_subsection("Bed surface");
+    data->bed_band           = prm.get("Bed surface grains") == "void fraction band";
+    data->bed_alpha_range[0] = prm.get_double("Minimum void fraction");
+    data->bed_alpha_range[1] = prm.get_double("Maximum void fraction");
+    data->bed_drag_alpha     = prm.get_double("Drag void fraction");
+    prm.leave_subsection();
+    check_input(data->bed_alpha_range[0] <= data->bed_alpha_range[1],
+                "`Minimum void fraction` exceeds `Maximum void fraction` in `" + where +
+                  " / subsection Bed surface`.");
     data->updated           = prm.get("Fluid forces in sub-steps") == "updated";
     data->coupling_interval = prm.get_integer("Coupling interval");
     data->slab              = get_double_list(prm, "Measurement slab");

@@ -130,26 +130,34 @@ namespace vofdem
             return 3;
           if (column == "total_lift_force")
             return 4;
+          if (column == "total_shear_lift_force")
+            return 5;
           return -1;
         };
-        std::vector<ExactSum> forces(5 * dim);
-        bool                  has_lift = false;
+        // 6: the sum of the forces whose reaction the fluid feels (drag, lift: seed eq. 6)
+        std::vector<ExactSum> forces(7 * dim);
+        bool                  has_lift = false, has_shear_lift = false;
         for (unsigned int c = 0; c < dim; ++c)
           forces[dim + c] += d.exchange_sum[c];
         for (unsigned int m = 0; m < d.forces.size(); ++m)
           {
             const int column = column_of(d.forces[m]->statistics_column());
             has_lift         = has_lift || column == 4;
+            has_shear_lift   = has_shear_lift || column == 5;
             if (column >= 0)
               for (unsigned int c = 0; c < dim; ++c)
                 forces[column * dim + c] += d.force_sums[m][c];
+            if (m == 0 || (d.reaction && d.reacts[m]))
+              for (unsigned int c = 0; c < dim; ++c)
+                forces[6 * dim + c] += d.force_sums[m][c];
           }
         ExactSum::reduce(forces, context.mpi_communicator);
-        Tensor<1, dim> drag, exchange;
+        Tensor<1, dim> drag, exchange, coupled;
         for (unsigned int c = 0; c < dim; ++c)
           {
             drag[c]     = forces[c].value();
             exchange[c] = forces[dim + c].value();
+            coupled[c]  = forces[6 * dim + c].value();
           }
         // Newton's third law: the drag on the grains and the exchange's reaction on the
         // fluid (R_pf = K (<u_p> - u), at the solution the forces used) cancel to round-off
@@ -170,11 +178,20 @@ namespace vofdem
               lift_force[c] = forces[4 * dim + c].value();
             statistics.add("total_lift_force", lift_force.norm());
           }
+        if (has_shear_lift)
+          {
+            Tensor<1, dim> lift_force;
+            for (unsigned int c = 0; c < dim; ++c)
+              lift_force[c] = forces[5 * dim + c].value();
+            statistics.add("total_shear_lift_force", lift_force.norm());
+          }
         // V_p (-grad p + div tau) summed: the force of the fluid's stress without the drag
         // (zero in steady parallel flow, where the two balance).
         statistics.add("total_stress_force", (pressure_force + viscous_force).norm());
+        // With a lift model the fluid feels the lift too (seed eq. 6): the balance is that
+        // of drag + lift (`coupled`) against the exchange.
         statistics.add("momentum_balance_error",
-                       drag.norm() > 0 ? (drag - exchange).norm() / drag.norm() : 0.);
+                       coupled.norm() > 0 ? (coupled - exchange).norm() / coupled.norm() : 0.);
       }
   }
 

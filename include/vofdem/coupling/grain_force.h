@@ -23,8 +23,9 @@ namespace vofdem
     /** rho_ref of the reduced pressure p* = p - rho_ref g.(x - x_ref). */
     double                 reference_density = 0;
     dealii::Tensor<1, dim> gravity;
-    /** The time of the fluid solution the forces use (s). */
-    double time = 0;
+    /** The time of the fluid solution the forces use (s), and the number of its step. */
+    double       time = 0;
+    unsigned int step = 0;
   };
 
   /**
@@ -47,6 +48,18 @@ namespace vofdem
     /** grad p* and div tau at the grain (Pa/m), if a model asked for them */
     const dealii::Tensor<1, dim> *pressure_gradient = nullptr;
     const dealii::Tensor<1, dim> *stress_divergence = nullptr;
+    /** grad alpha_f at the grain (1/m), of the coupling's Q1 fluid fraction, if a model
+        asked for it (GrainForceNeeds::fluid_fraction_gradient) */
+    const dealii::Tensor<1, dim> *fluid_fraction_gradient = nullptr;
+    /** grad u_f at the grain (1/s), of the FE velocity, if a model asked for it */
+    const dealii::Tensor<2, dim> *velocity_gradient = nullptr;
+    /** Zanke's bed turbulence at the grain (seed eqs. 8-10), if a model asked for it
+        (GrainForceNeeds::bed_turbulence): the normal random number n of this fluctuation
+        interval, u'_rms/u* (eq. 10) and 1 where the grain is one of the bed's surface that
+        feels the turbulence (else 0: no fluctuation, no turbulent lift) */
+    const double *random_normal = nullptr;
+    const double *rms_ratio     = nullptr;
+    const double *bed_surface   = nullptr;
     /** Each grain's property array (for models with a state of their own in a slot). */
     double *const *properties = nullptr;
     /** The drag model's gamma (kg/s) of F_D = gamma (u_f - u_p); set before the other
@@ -59,8 +72,22 @@ namespace vofdem
   /** What a model needs the coupling to evaluate at the grains (the rest costs nothing). */
   struct GrainForceNeeds
   {
-    bool pressure_gradient = false;
-    bool stress_divergence = false;
+    bool pressure_gradient       = false;
+    bool stress_divergence       = false;
+    bool fluid_fraction_gradient = false;
+    bool velocity_gradient       = false;
+    bool bed_turbulence          = false;
+
+    GrainForceNeeds &
+    operator|=(const GrainForceNeeds &other)
+    {
+      pressure_gradient |= other.pressure_gradient;
+      stress_divergence |= other.stress_divergence;
+      fluid_fraction_gradient |= other.fluid_fraction_gradient;
+      velocity_gradient |= other.velocity_gradient;
+      bed_turbulence |= other.bed_turbulence;
+      return *this;
+    }
   };
 
   /**
@@ -88,6 +115,16 @@ namespace vofdem
     virtual void
     set_slots(const unsigned int /*added_mass*/, const unsigned int /*previous_fluid_velocity*/)
     {}
+
+    /** True if the fluid feels minus this force (seed eq. 6: R_pf holds the drag and the
+        lift, not the pressure-gradient and viscous forces, whose reaction is in the fluid's
+        own -alpha_f grad p and div(alpha_f tau)). The coupling spreads it with the grain's
+        kernel as an explicit force on the fluid. */
+    virtual bool
+    reacts_on_fluid() const
+    {
+      return false;
+    }
 
     /** The statistics column that sums this force over the grains, or "" for none. */
     virtual std::string
@@ -147,17 +184,43 @@ namespace vofdem
     }
   };
 
-  /** A lift force (seed eqs. 12-13): `Lift model` selects one (`none` by default). */
+  /** A lift force (seed eqs. 12-13): `Lift model` selects one (`none` by default). Its
+      reaction goes into the fluid's exchange (seed eq. 6). */
   template <int dim>
   class LiftModel : public GrainForce<dim>
   {
   public:
+    bool
+    reacts_on_fluid() const override
+    {
+      return true;
+    }
+
     std::string
     statistics_column() const override
     {
       return "total_lift_force";
     }
   };
+
+  /**
+   * The direction e of a bed's lift (seed, before eq. 12): grad alpha_f / |grad alpha_f|, out
+   * of the bed, where alpha_f changes by at least 1e-3 over the grain's diameter
+   * (|grad alpha_f| d >= 1e-3); elsewhere (inside a uniform bed, a lone grain) against
+   * gravity, -g/|g| (the coupling refuses a bed lift without gravity).
+   */
+  template <int dim>
+  inline dealii::Tensor<1, dim>
+  bed_lift_direction(const dealii::Tensor<1, dim> &fluid_fraction_gradient,
+                     const double                  diameter,
+                     const dealii::Tensor<1, dim> &gravity)
+  {
+    const double g = fluid_fraction_gradient.norm();
+    if (g * diameter >= 1e-3)
+      return fluid_fraction_gradient / g;
+    const double gn = gravity.norm();
+    return gn > 0 ? -gravity / gn : dealii::Tensor<1, dim>();
+  }
 
   template <int dim>
   using DragModelRegistry = Registry<DragModel<dim>>;

@@ -25,6 +25,10 @@ namespace vofdem
     inline constexpr const char *exchange_coefficient    = "exchange_coefficient";
     inline constexpr const char *added_mass              = "added_mass";
     inline constexpr const char *previous_fluid_velocity = "previous_fluid_velocity";
+    // the coupling, with a lift model: the force the fluid feels minus of (reaction_force),
+    // and 1 on the grains of the bed surface that feel the bed's turbulence (bed_surface)
+    inline constexpr const char *reaction_force = "reaction_force";
+    inline constexpr const char *bed_surface    = "bed_surface";
   } // namespace slots
 
   /**
