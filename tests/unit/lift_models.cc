@@ -8,6 +8,7 @@
 
 #include <vofdem/coupling/grain_force.h>
 #include <vofdem/coupling/zanke.h>
+#include <vofdem/coupling/zanke_turbulence.h>
 
 #include <cmath>
 #include <cstdio>
@@ -40,6 +41,7 @@ main()
 {
   dealii::ParameterHandler prm;
   prm.enter_subsection("Coupling");
+  ZankeTurbulence<3>::declare_parameters(prm); // (also links the library, whose models register)
   LiftModelRegistry<3>::instance().declare_all_parameters(prm);
   GrainForceRegistry<3>::instance().declare_all_parameters(prm);
   prm.leave_subsection();
