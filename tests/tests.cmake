@@ -276,6 +276,27 @@ vofdem_reference_test(coupling/first_step_np2 PRM scenes/coupling_first_step.prm
 # grains in its column).
 vofdem_reference_test(coupling/constant_lift PRM scenes/coupling_constant_lift.prm
   CHECKS "mean_particle_velocity_z=7.63943726841098e-05:1e-12,total_lift_force=1e-6:1e-14,total_drag_force<=1e-20")
+# The bed's lifts (seed eqs. 12-13) in the coupling, on one fixed grain in plane Poiseuille
+# flow (doc/models.md). chepil: a single grain's |F_L| = 0.85 |F_D| whatever its direction, so
+# total_lift_force = 0.85 x 7.3175565624969e-05 (the measured drag) = 6.21992307812237e-05 to
+# 1e-12 (measured 2e-15 apart).
+vofdem_reference_test(coupling/chepil_lift PRM scenes/coupling_chepil_lift.prm
+  CHECKS "total_lift_force=6.21992307812237e-05:1e-12,total_drag_force=7.3175565624969e-05:1e-12")
+# zanke lift with Zanke's drag fluctuation and the saffman-mei shear lift: the formulas are
+# checked to 1e-14 in unit/lift_models; here the shear lift within 8 % of Saffman-Mei in the
+# undisturbed flow (u_r = 0.0075 m/s, |omega| = 1 1/s: 3.82768e-7 N; measured -7.0 %: the one-way
+# fluid's flow around the grain's own void fraction changes du/dy at its centre by about
+# u grad(alpha_f) / alpha_f^2), and regressions of the three forces to 1e-12.
+vofdem_reference_test(coupling/zanke_lift PRM scenes/coupling_zanke_lift.prm
+  CHECKS "total_shear_lift_force=3.82768e-7:0.08,total_shear_lift_force=3.56121199350063e-07:1e-12,total_lift_force=2.05550149901116e-09:1e-12,total_drag_force=7.16492441551759e-05:1e-12")
+# Newton's third law with the lifts: the settling sphere (two-way) for 20 steps with Zanke's
+# fluctuation, Zanke's lift (Prefactor 2.5) and the shear lift; the fluid feels minus drag and
+# lifts: momentum_balance_error <= 1e-14 on every row (measured at most 4.1e-15), and on 2
+# ranks the same velocity (n depends on the grain's id and the step only).
+vofdem_reference_test(coupling/lift_third_law PRM scenes/coupling_lift_third_law.prm
+  CHECKS "momentum_balance_error<=1e-14,mean_particle_velocity_z=-0.0373042612635631:1e-12")
+vofdem_reference_test(coupling/lift_third_law_np2 PRM scenes/coupling_lift_third_law.prm RANKS 2
+  CHECKS "momentum_balance_error<=1e-14,mean_particle_velocity_z=-0.0373042612635631:1e-10")
 vofdem_reference_test(coupling/virtual_mass PRM scenes/coupling_virtual_mass.prm
   CHECKS "mean_particle_velocity_z=-0.00491235872154980:1e-6,mean_particle_velocity_z=-0.00491235970791238:1e-12")
 # Pressure-gradient and viscous forces on fixed grains in Poiseuille flow (last row: each within
