@@ -111,6 +111,15 @@ namespace vofdem
         if (d.fluid != nullptr)
           statistics.add("slab_pressure_gradient", slab[2].value() / volume);
       }
+    if (d.bed_surface_slot != numbers::invalid_unsigned_int)
+      {
+        // the grains that felt the bed's turbulence and lift in the last force computation
+        unsigned long long surface = 0;
+        for (const auto &particle : particles->handler())
+          surface += particle.get_properties()[d.bed_surface_slot] > 0;
+        statistics.add_integer("bed_surface_grains",
+                               Utilities::MPI::sum(surface, context.mpi_communicator));
+      }
     statistics.add("grain_volume", grains);
     statistics.add("solid_volume", solid);
     statistics.add("void_fraction_conservation_error",
