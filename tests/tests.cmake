@@ -282,6 +282,9 @@ vofdem_reference_test(coupling/constant_lift PRM scenes/coupling_constant_lift.p
 # 1e-12 (measured 2e-15 apart).
 vofdem_reference_test(coupling/chepil_lift PRM scenes/coupling_chepil_lift.prm
   CHECKS "total_lift_force=6.21992307812237e-05:1e-12,total_drag_force=7.3175565624969e-05:1e-12")
+# The same grain outside the void fraction band of the bed surface: no lift, 0 surface grains.
+vofdem_reference_test(coupling/chepil_lift_band PRM scenes/coupling_chepil_lift_band.prm
+  CHECKS "bed_surface_grains=0:0,total_lift_force<=0,total_drag_force=7.3175565624969e-05:1e-12")
 # zanke lift with Zanke's drag fluctuation and the saffman-mei shear lift: the formulas are
 # checked to 1e-14 in unit/lift_models; here the shear lift within 8 % of Saffman-Mei in the
 # undisturbed flow (u_r = 0.0075 m/s, |omega| = 1 1/s: 3.82768e-7 N; measured -7.0 %: the one-way
@@ -297,6 +300,9 @@ vofdem_reference_test(coupling/lift_third_law PRM scenes/coupling_lift_third_law
   CHECKS "momentum_balance_error<=1e-14,mean_particle_velocity_z=-0.0373042612635631:1e-12")
 vofdem_reference_test(coupling/lift_third_law_np2 PRM scenes/coupling_lift_third_law.prm RANKS 2
   CHECKS "momentum_balance_error<=1e-14,mean_particle_velocity_z=-0.0373042612635631:1e-10")
+# A restart repeats the run bit for bit: n depends on the step number, which the checkpoint
+# keeps; the lifts' reaction is spread again from the grains' reaction_force slot.
+vofdem_restart_test(coupling/lift_restart PRM scenes/coupling_lift_third_law.prm RANKS 1 SPLIT_STEP 10)
 vofdem_reference_test(coupling/virtual_mass PRM scenes/coupling_virtual_mass.prm
   CHECKS "mean_particle_velocity_z=-0.00491235872154980:1e-6,mean_particle_velocity_z=-0.00491235970791238:1e-12")
 # Pressure-gradient and viscous forces on fixed grains in Poiseuille flow (last row: each within
