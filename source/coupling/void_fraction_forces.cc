@@ -229,10 +229,12 @@ namespace vofdem
             if (bed)
               {
                 // the grains of the bed surface (doc/models.md): all, or those whose alpha_f
-                // lies in the band of `subsection Bed surface`; there the seed's alpha_f of the
-                // mean drag if `Drag void fraction` > 0
-                const bool surface = !d.bed_band || (alpha[k] >= d.bed_alpha_range[0] &&
-                                                     alpha[k] <= d.bed_alpha_range[1]);
+                // lies in the band of `subsection Bed surface` and grows upwards (the top of a
+                // bed, not its underside at a plate); there the seed's alpha_f of the mean drag
+                // if `Drag void fraction` > 0
+                const bool surface =
+                  !d.bed_band || (alpha[k] >= d.bed_alpha_range[0] &&
+                                  alpha[k] <= d.bed_alpha_range[1] && grad_alpha[k] * d.up > 0);
                 b.bed_surface[k]   = surface ? 1. : 0.;
                 if (surface && d.bed_drag_alpha > 0)
                   b.void_fraction[k] = std::max(d.bed_drag_alpha, d.alpha_min);

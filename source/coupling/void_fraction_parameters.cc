@@ -59,7 +59,9 @@ namespace vofdem
                       "`chepil` and `zanke` lift; particle output `bed_surface`): `all`, or "
                       "`void fraction band`, those whose alpha_f at the centre lies in "
                       "[`Minimum void fraction`, `Maximum void fraction`] (above the packed "
-                      "bed's, below a carried grain's; works on a flat bed and in a scour hole).");
+                      "bed's, below a carried grain's) and grows upwards (grad alpha_f . "
+                      "(-g) > 0: the bed's top, not its underside at a plate); local, so it "
+                      "works on a flat bed and in a scour hole.");
     prm.declare_entry("Minimum void fraction",
                       "0.5",
                       Patterns::Double(0., 1.),
@@ -182,6 +184,9 @@ namespace vofdem
     data->bed_alpha_range[1] = prm.get_double("Maximum void fraction");
     data->bed_drag_alpha     = prm.get_double("Drag void fraction");
     prm.leave_subsection();
+    // the band looks at grad alpha_f too (the top of the bed, where it grows upwards)
+    if (data->bed_band && (data->needs.bed_turbulence || data->needs.fluid_fraction_gradient))
+      data->needs.fluid_fraction_gradient = true;
     check_input(data->bed_alpha_range[0] <= data->bed_alpha_range[1],
                 "`Minimum void fraction` exceeds `Maximum void fraction` in `" + where +
                   " / subsection Bed surface`.");
