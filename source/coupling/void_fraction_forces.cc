@@ -235,7 +235,7 @@ namespace vofdem
                 const bool surface =
                   !d.bed_band || (alpha[k] >= d.bed_alpha_range[0] &&
                                   alpha[k] <= d.bed_alpha_range[1] && grad_alpha[k] * d.up > 0);
-                b.bed_surface[k]   = surface ? 1. : 0.;
+                b.bed_surface[k] = surface ? 1. : 0.;
                 if (surface && d.bed_drag_alpha > 0)
                   b.void_fraction[k] = std::max(d.bed_drag_alpha, d.alpha_min);
               }
