@@ -76,5 +76,12 @@ vofdem_error_test(bad_input/fluid_force_on_weak_no_slip PRM bad_input/fluid_forc
 vofdem_error_test(bad_input/postprocess_bubble_without_vof PRM bad_input/postprocess_bubble_without_vof.prm MESSAGE "The `bubble` postprocessor in `List` of `subsection Postprocess` needs the free surface" "`subsection VOF`")
 vofdem_error_test(bad_input/fluid_pressure_points_old_place PRM bad_input/fluid_pressure_points_old_place.prm MESSAGE "No entry with name <Pressure points>" "Did you mean `Pressure points` in `subsection Postprocess / subsection Pressure probes`?")
 # The coupling's force models: a name no model is registered under is refused with the allowed ones.
-vofdem_error_test(bad_input/coupling_unknown_force PRM bad_input/coupling_unknown_force.prm MESSAGE "entry named Forces" "pressure gradient|virtual mass|viscous")
-vofdem_error_test(bad_input/coupling_unknown_lift PRM bad_input/coupling_unknown_lift.prm MESSAGE "entry named Lift model" "none|constant")
+vofdem_error_test(bad_input/coupling_unknown_force PRM bad_input/coupling_unknown_force.prm MESSAGE "entry named Forces" "pressure gradient|saffman-mei|virtual mass|viscous")
+vofdem_error_test(bad_input/coupling_unknown_lift PRM bad_input/coupling_unknown_lift.prm MESSAGE "entry named Lift model" "none|chepil|constant|zanke")
+# The bed's turbulence (seed eqs. 8-13): a negative prefactor or ratio, h/d <= 1, a bed lift
+# without a fluid or without gravity (no direction where grad alpha_f vanishes).
+vofdem_error_test(bad_input/coupling_zanke_negative_prefactor PRM bad_input/coupling_zanke_negative_prefactor.prm MESSAGE "`Prefactor` in `subsection Coupling / subsection Zanke lift` must not be negative")
+vofdem_error_test(bad_input/coupling_chepil_negative_ratio PRM bad_input/coupling_chepil_negative_ratio.prm MESSAGE "`Lift to drag ratio` in `subsection Coupling / subsection Chepil lift` must not be negative")
+vofdem_error_test(bad_input/coupling_depth_ratio PRM bad_input/coupling_depth_ratio.prm MESSAGE "`Depth to diameter ratio`" "must be larger than 1")
+vofdem_error_test(bad_input/coupling_lift_without_fluid PRM bad_input/coupling_lift_without_fluid.prm MESSAGE "the scene has no fluid")
+vofdem_error_test(bad_input/coupling_lift_without_gravity PRM bad_input/coupling_lift_without_gravity.prm MESSAGE "needs a `Gravity`")
