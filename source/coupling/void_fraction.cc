@@ -124,12 +124,18 @@ namespace vofdem
     auto *fluid = context.template find<FluidSolver<dim>>();
     if (fluid == nullptr)
       return;
-    // The forces read the fluid's constants (a constant density and viscosity).
+    // The forces read the fluid's constants (a constant density and viscosity), or with
+    // the VOF the mixture at each grain (the VOF overwrites the fluid's density and
+    // viscosity, so those of `subsection Fluid` do not matter then).
     const auto constants = fluid->constants();
-    check_input(constants.has_constant_density,
+    d.mixture            = context.template find<MixtureSource<dim>>();
+    d.batch.mixture      = d.mixture != nullptr;
+    if (d.mixture != nullptr)
+      d.phases = d.mixture->phases();
+    check_input(d.mixture != nullptr || constants.has_constant_density,
                 "`subsection Coupling` needs a constant `Density` in `subsection Fluid` (a "
                 "number in its `Function expression`).");
-    check_input(constants.has_constant_viscosity,
+    check_input(d.mixture != nullptr || constants.has_constant_viscosity,
                 "`subsection Coupling` needs a constant `Viscosity` in `subsection Fluid` (a "
                 "number in its `Function expression`).");
     d.rho                               = constants.density;
@@ -266,6 +272,33 @@ namespace vofdem
     d.fluid_fraction.update_ghost_values();
     prepare();
     compute(context.time.time);
+  }
+
+
+
+  template <int dim>
+  const DoFHandler<dim, dim> &
+  VoidFraction<dim>::fluid_fraction_dofs() const
+  {
+    return data->dof_handler;
+  }
+
+
+
+  template <int dim>
+  const LinearAlgebra::distributed::Vector<double> &
+  VoidFraction<dim>::fluid_fraction() const
+  {
+    return data->fluid_fraction;
+  }
+
+
+
+  template <int dim>
+  double
+  VoidFraction<dim>::minimum_fluid_fraction() const
+  {
+    return data->alpha_min;
   }
 
 

@@ -126,6 +126,9 @@ namespace vofdem
 
     // forces and exchange
     FluidSolver<dim> *fluid = nullptr;
+    /** The VOF's alpha_1 and phases, if the scene has a free surface (three phases). */
+    const MixtureSource<dim>           *mixture = nullptr;
+    typename MixtureSource<dim>::Phases phases;
     /** The force models, in the order their forces are summed: the drag, the lift (if
         any), then those of `Forces` in the registry's order. */
     std::vector<std::unique_ptr<GrainForce<dim>>> forces;
@@ -136,7 +139,9 @@ namespace vofdem
     /** The arrays of one cell's grains (scratch, kept to avoid allocations). */
     struct Batch
     {
-      std::vector<double>                 diameter, volume, void_fraction, drag_coefficient;
+      std::vector<double> diameter, volume, void_fraction, drag_coefficient, density, viscosity;
+      /** Fill density and viscosity (the VOF's mixture at the grains)? */
+      bool                                mixture = false;
       std::vector<dealii::Tensor<1, dim>> velocity, fluid_velocity, pressure_gradient,
         stress_divergence, force, total;
       std::vector<double *> properties;
@@ -146,6 +151,11 @@ namespace vofdem
       {
         for (auto *v : {&diameter, &volume, &void_fraction, &drag_coefficient})
           v->resize(n);
+        if (mixture)
+          {
+            density.resize(n);
+            viscosity.resize(n);
+          }
         for (auto *v :
              {&velocity, &fluid_velocity, &pressure_gradient, &stress_divergence, &force, &total})
           v->resize(n);
@@ -160,6 +170,8 @@ namespace vofdem
         b.diameter          = diameter.data();
         b.volume            = volume.data();
         b.void_fraction     = void_fraction.data();
+        b.density           = mixture ? density.data() : nullptr;
+        b.viscosity         = mixture ? viscosity.data() : nullptr;
         b.velocity          = velocity.data();
         b.fluid_velocity    = fluid_velocity.data();
         b.pressure_gradient = pressure_gradient.data();

@@ -16,6 +16,7 @@
 #include <vofdem/particles/particle_system.h>
 
 #include "void_fraction_data.h"
+#include <algorithm>
 #include <cmath>
 
 namespace vofdem
@@ -61,6 +62,17 @@ namespace vofdem
                          update_gradients | update_normal_vectors | update_JxW_values);
     FEFaceValues<dim>                    ffq(context.mapping, d.fe, face_quadrature, update_values);
     std::vector<types::global_dof_index> cell_dofs(n_dofs);
+    // The mixture of a cell (alpha_1 of the VOF, as the fluid sees it), or the constant fluid.
+    const std::vector<double> *alpha_1 = d.mixture ? &d.mixture->cell_phase_fraction() : nullptr;
+    const auto                 water   = [&](const unsigned int active_cell_index) {
+      return std::clamp((*alpha_1)[active_cell_index], 0., 1.);
+    };
+    const auto mixture_viscosity = [&](const unsigned int active_cell_index) {
+      if (alpha_1 == nullptr)
+        return d.mu;
+      const double a = water(active_cell_index);
+      return a * d.phases.mu_water + (1 - a) * d.phases.mu_air;
+    };
     if (d.filtered || d.needs.stress_divergence)
       {
         std::array<Vector<double>, dim> local, local_tau;
@@ -85,10 +97,12 @@ namespace vofdem
             fc[velocities].get_function_gradients(solution, grad_u);
             for (unsigned int c = 0; c < dim; ++c)
               local[c] = local_tau[c] = 0;
+            // mu of the cell: the constant fluid's, or the VOF's mixture there
+            const double mu = mixture_viscosity(cell->active_cell_index());
             // u~: int phi_i u; div tau: -int tau . grad phi_i (+ the boundary traction below)
             for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
               {
-                const Tensor<2, dim> tau = d.mu * (grad_u[q] + transpose(grad_u[q]));
+                const Tensor<2, dim> tau = mu * (grad_u[q] + transpose(grad_u[q]));
                 for (unsigned int i = 0; i < n_dofs; ++i)
                   {
                     const double         phi = fq.shape_value(i, q) * fc.JxW(q);
@@ -110,8 +124,8 @@ namespace vofdem
                     for (unsigned int q = 0; q < face_quadrature.size(); ++q)
                       {
                         const Tensor<1, dim> traction =
-                          d.mu * (grad_u_face[q] + transpose(grad_u_face[q])) *
-                          ff.normal_vector(q) * ff.JxW(q);
+                          mu * (grad_u_face[q] + transpose(grad_u_face[q])) * ff.normal_vector(q) *
+                          ff.JxW(q);
                         for (unsigned int i = 0; i < n_dofs; ++i)
                           for (unsigned int c = 0; c < dim; ++c)
                             local_tau[c][i] += ffq.shape_value(i, q) * traction[c];
@@ -171,6 +185,15 @@ namespace vofdem
         // The fluid at the cell's grains, as arrays for the force models.
         auto &b = d.batch;
         b.resize(n);
+        if (alpha_1 != nullptr)
+          {
+            // the mixture at the grains: alpha_1 of the cell, as the fluid's coefficients
+            const double a   = water(cell->active_cell_index());
+            const double rho = a * d.phases.rho_water + (1 - a) * d.phases.rho_air;
+            const double mu  = a * d.phases.mu_water + (1 - a) * d.phases.mu_air;
+            std::fill(b.density.begin(), b.density.begin() + n, rho);
+            std::fill(b.viscosity.begin(), b.viscosity.begin() + n, mu);
+          }
         unsigned int k = 0;
         for (auto &particle : grains)
           {

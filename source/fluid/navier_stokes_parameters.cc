@@ -452,6 +452,7 @@ namespace vofdem
     c.reference_density      = reference_density;
     c.gravity                = gravity;
     c.stress_form            = !laplacian_form;
+    c.unit_void_fraction     = void_fraction.is_constant() && void_fraction.constant() == 1;
     return c;
   }
 

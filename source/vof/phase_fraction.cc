@@ -280,10 +280,29 @@ namespace vofdem
     d.void_fraction->set_time(0);
     double     worst = 0;
     Point<dim> worst_point;
+    // With the coupling, alpha_f of its field (the grains at the start), clipped as the
+    // fluid clips it.
+    std::unique_ptr<FEValues<dim>> coupled_values;
+    std::vector<double>            coupled_alpha(quadrature.size());
+    if (d.coupled != nullptr)
+      coupled_values = std::make_unique<FEValues<dim>>(context.mapping,
+                                                       d.coupled->fluid_fraction_dofs().get_fe(),
+                                                       quadrature,
+                                                       update_values);
     for (const auto &cell : d.dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
           fe_values.reinit(cell);
+          if (coupled_values)
+            {
+              const typename DoFHandler<dim>::active_cell_iterator coupled_cell(
+                &context.triangulation,
+                cell->level(),
+                cell->index(),
+                &d.coupled->fluid_fraction_dofs());
+              coupled_values->reinit(coupled_cell);
+              coupled_values->get_function_values(d.coupled->fluid_fraction(), coupled_alpha);
+            }
           double water = 0, fluid = 0;
           for (unsigned int q = 0; q < quadrature.size(); ++q)
             {
@@ -294,8 +313,10 @@ namespace vofdem
                   worst       = std::isfinite(a) ? std::abs(a - 0.5) : 1e300;
                   worst_point = p;
                 }
-              const double af =
-                d.constant_void_fraction ? d.void_fraction_value : d.void_fraction->value(p);
+              const double af = coupled_values ?
+                                  std::max(coupled_alpha[q], d.coupled->minimum_fluid_fraction()) :
+                                d.constant_void_fraction ? d.void_fraction_value :
+                                                           d.void_fraction->value(p);
               water += std::clamp(a, 0., 1.) * af * fe_values.JxW(q);
               fluid += af * fe_values.JxW(q);
             }

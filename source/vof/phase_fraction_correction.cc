@@ -104,8 +104,11 @@ namespace vofdem
     compute_fluxes<dim>(d, context, d.use_fluid ? t_new - dt : t_new - 0.5 * dt);
 
     // The fluid volume each cell must hold at t_new: int_K alpha_f(t_new).
+    // With the coupling: its alpha_f of the grains now, which the fluid's step uses too.
     std::vector<double> target(d.cell_volume.size(), 0.);
-    if (d.constant_void_fraction)
+    if (d.coupled != nullptr)
+      coupled_cell_integrals<dim>(d, context.mapping, QGauss<dim>(3), target);
+    else if (d.constant_void_fraction)
       for (const unsigned int k : d.owned_cells)
         target[k] = d.void_fraction_value * d.cell_volume[k];
     else

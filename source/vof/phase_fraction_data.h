@@ -81,6 +81,9 @@ namespace vofdem
     std::vector<std::array<double, 2>>     elevation_points;
     std::vector<std::vector<unsigned int>> elevation_cells;
     FluidSolver<dim>                      *fluid = nullptr;
+    /** The coupling's alpha_f, if the scene has grains coupled to the fluid (else the
+        `Void fraction` function). */
+    const FluidFractionSource<dim> *coupled = nullptr;
 
     // per active cell (owned and ghost; artificial cells unused)
     std::vector<unsigned int> owned_cells, ghost_cells;
@@ -210,6 +213,14 @@ namespace vofdem
   template <int dim, typename Data>
   void
   compute_fluxes(Data &d, const SimulationContext<dim> &context, const double t);
+
+  /** int_K max(alpha_f, alpha_min) of the coupling's field for every locally owned cell K. */
+  template <int dim, typename Data>
+  void
+  coupled_cell_integrals(const Data                    &d,
+                         const dealii::Mapping<dim>    &mapping,
+                         const dealii::Quadrature<dim> &quadrature,
+                         std::vector<double>           &integral);
 
   /** int_K f for every locally owned cell K, by `quadrature` with the scene's mapping. */
   template <int dim, typename Data>

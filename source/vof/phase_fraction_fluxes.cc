@@ -46,11 +46,20 @@ namespace vofdem
                                             quadrature,
                                             update_values | update_JxW_values |
                                               update_normal_vectors | update_quadrature_points);
-    FEFaceValues<dim>           geometry(context.mapping,
+    FEFaceValues<dim> geometry(context.mapping,
                                d.fe,
                                quadrature,
                                update_JxW_values | update_normal_vectors |
                                  update_quadrature_points);
+    // With the coupling: alpha_f of its Q1 field (the grains now) at the same face points.
+    std::unique_ptr<FEFaceValues<dim>> coupled_values;
+    std::vector<double>                coupled_alpha(quadrature.size(), 1.);
+    if (d.coupled != nullptr)
+      coupled_values =
+        std::make_unique<FEFaceValues<dim>>(context.mapping,
+                                            d.coupled->fluid_fraction_dofs().get_fe(),
+                                            quadrature,
+                                            update_values);
     std::vector<Tensor<1, dim>> u(quadrature.size());
     Vector<double>              value(dim);
     for (unsigned int r = 0; r < d.faces.size(); ++r)
@@ -85,13 +94,24 @@ namespace vofdem
               }
             values = &geometry;
           }
+        if (coupled_values)
+          {
+            const typename DoFHandler<dim>::active_cell_iterator
+              cell(&tria, dof_cell->level(), dof_cell->index(), &d.coupled->fluid_fraction_dofs());
+            coupled_values->reinit(cell, face.face_no);
+            coupled_values->get_function_values(d.coupled->fluid_fraction(), coupled_alpha);
+            const double minimum = d.coupled->minimum_fluid_fraction();
+            for (double &a : coupled_alpha)
+              a = std::max(a, minimum);
+          }
         double flux = 0, water = 0;
         for (unsigned int q = 0; q < quadrature.size(); ++q)
           {
-            const Point<dim> &p = values->quadrature_point(q);
-            const double      af =
-              d.constant_void_fraction ? d.void_fraction_value : d.void_fraction->value(p);
-            const double dF = af * (u[q] * values->normal_vector(q)) * values->JxW(q);
+            const Point<dim> &p  = values->quadrature_point(q);
+            const double      af = coupled_values           ? coupled_alpha[q] :
+                                   d.constant_void_fraction ? d.void_fraction_value :
+                                                              d.void_fraction->value(p);
+            const double      dF = af * (u[q] * values->normal_vector(q)) * values->JxW(q);
             flux += dF;
             if (face.L == none)
               water += std::clamp(face.inflow->value(p), 0., 1.) * dF;
@@ -101,6 +121,35 @@ namespace vofdem
           d.alpha_in[r] = std::abs(flux) > 0 ?
                             std::clamp(water / flux, 0., 1.) :
                             std::clamp(face.inflow->value(values->quadrature_point(0)), 0., 1.);
+      }
+  }
+
+
+
+  /** int_K max(alpha_f, alpha_min) of the coupling's field for every locally owned cell K. */
+  template <int dim, typename Data>
+  void
+  coupled_cell_integrals(const Data            &d,
+                         const Mapping<dim>    &mapping,
+                         const Quadrature<dim> &quadrature,
+                         std::vector<double>   &integral)
+  {
+    const auto   &dofs    = d.coupled->fluid_fraction_dofs();
+    const auto   &field   = d.coupled->fluid_fraction();
+    const double  minimum = d.coupled->minimum_fluid_fraction();
+    FEValues<dim> fe_values(mapping, dofs.get_fe(), quadrature, update_values | update_JxW_values);
+    std::vector<double> alpha(quadrature.size());
+    integral.assign(d.cell_volume.size(), 0.);
+    for (const unsigned int k : d.owned_cells)
+      {
+        const typename DoFHandler<dim>::active_cell_iterator cell(&dofs.get_triangulation(),
+                                                                  d.cells[k]->level(),
+                                                                  d.cells[k]->index(),
+                                                                  &dofs);
+        fe_values.reinit(cell);
+        fe_values.get_function_values(field, alpha);
+        for (unsigned int q = 0; q < quadrature.size(); ++q)
+          integral[k] += std::max(alpha[q], minimum) * fe_values.JxW(q);
       }
   }
 
@@ -133,6 +182,11 @@ namespace vofdem
   template void
   compute_fluxes<2>(PhaseFraction<2>::Data &, const SimulationContext<2> &, const double);
   template void
+  coupled_cell_integrals<2>(const PhaseFraction<2>::Data &,
+                            const Mapping<2> &,
+                            const Quadrature<2> &,
+                            std::vector<double> &);
+  template void
   cell_integrals<2>(const PhaseFraction<2>::Data &,
                     const Mapping<2> &,
                     const Function<2> &,
@@ -140,6 +194,11 @@ namespace vofdem
                     std::vector<double> &);
   template void
   compute_fluxes<3>(PhaseFraction<3>::Data &, const SimulationContext<3> &, const double);
+  template void
+  coupled_cell_integrals<3>(const PhaseFraction<3>::Data &,
+                            const Mapping<3> &,
+                            const Quadrature<3> &,
+                            std::vector<double> &);
   template void
   cell_integrals<3>(const PhaseFraction<3>::Data &,
                     const Mapping<3> &,

@@ -41,6 +41,10 @@ namespace vofdem
     const double *volume   = nullptr;
     /** alpha_f at the grain, clipped to `Minimum void fraction` */
     const double *void_fraction = nullptr;
+    /** With the VOF: rho, mu of the mixture at the grain (alpha_1 of its cell), kg/m^3 and
+        Pa s; nullptr with one constant fluid (then FluidAtGrains' density, viscosity). */
+    const double *density   = nullptr;
+    const double *viscosity = nullptr;
     /** u_p and u_f at the grain (m/s) */
     const dealii::Tensor<1, dim> *velocity       = nullptr;
     const dealii::Tensor<1, dim> *fluid_velocity = nullptr;
@@ -138,12 +142,20 @@ namespace vofdem
     void
     drag_coefficients(const FluidAtGrains<dim> &fluid, const GrainBatch<dim> &b) const override
     {
-      for (unsigned int k = 0; k < b.n; ++k)
-        b.drag_coefficient[k] = law(b.void_fraction[k],
-                                    (b.fluid_velocity[k] - b.velocity[k]).norm(),
-                                    b.diameter[k],
-                                    fluid.density,
-                                    fluid.viscosity);
+      if (b.density == nullptr)
+        for (unsigned int k = 0; k < b.n; ++k)
+          b.drag_coefficient[k] = law(b.void_fraction[k],
+                                      (b.fluid_velocity[k] - b.velocity[k]).norm(),
+                                      b.diameter[k],
+                                      fluid.density,
+                                      fluid.viscosity);
+      else
+        for (unsigned int k = 0; k < b.n; ++k)
+          b.drag_coefficient[k] = law(b.void_fraction[k],
+                                      (b.fluid_velocity[k] - b.velocity[k]).norm(),
+                                      b.diameter[k],
+                                      b.density[k],
+                                      b.viscosity[k]);
     }
   };
 

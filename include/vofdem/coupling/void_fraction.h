@@ -2,6 +2,7 @@
 #pragma once
 
 #include <vofdem/core/physics.h>
+#include <vofdem/fluid/phase_fields.h>
 
 #include <memory>
 #include <string>
@@ -29,10 +30,11 @@ namespace vofdem
    * mass matrix: the integral of alpha_s equals the grains' volume to round-off, alpha_s
    * is never negative, and nothing is solved. alpha_f is recomputed from the grains after
    * every step and mesh change; it is clipped to `Minimum void fraction` only where the
-   * fluid and the forces use it (the clipped volume is reported).
+   * fluid and the forces use it (the clipped volume is reported). With the VOF, alpha_f is
+   * the VOF's too (FluidFractionSource), and the forces on each grain use the mixture at it.
    */
   template <int dim>
-  class VoidFraction : public Physics<dim>
+  class VoidFraction : public Physics<dim>, public FluidFractionSource<dim>
   {
   public:
     static void
@@ -119,6 +121,15 @@ namespace vofdem
      */
     void
     indicator(dealii::Vector<float> &values) const;
+
+    const dealii::DoFHandler<dim, dim> &
+    fluid_fraction_dofs() const override;
+
+    const dealii::LinearAlgebra::distributed::Vector<double> &
+    fluid_fraction() const override;
+
+    double
+    minimum_fluid_fraction() const override;
 
   private:
     /** The largest grain, the filter length, the unresolved checks and the bed's geometry

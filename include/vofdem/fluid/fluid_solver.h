@@ -109,8 +109,8 @@ namespace vofdem
     /**
      * The fluid's material constants as the models beside it read them (the coupling's
      * grain forces): density and viscosity if they are constants (`has_constant_*`),
-     * rho_ref of p* = p - rho_ref g.(x - x_ref), g, and whether the viscous term is the
-     * stress form div(mu (grad u + grad u^T)).
+     * rho_ref of p* = p - rho_ref g.(x - x_ref), g, whether the viscous term is the
+     * stress form div(mu (grad u + grad u^T)), and whether alpha_f of its own is 1.
      */
     struct Constants
     {
@@ -121,6 +121,8 @@ namespace vofdem
       double                 reference_density      = 0;
       dealii::Tensor<1, dim> gravity;
       bool                   stress_form = true;
+      /** `subsection Void fraction` of the fluid is the constant 1 (no prescribed alpha_f). */
+      bool unit_void_fraction = true;
     };
 
     virtual Constants

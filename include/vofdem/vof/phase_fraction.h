@@ -2,6 +2,7 @@
 #pragma once
 
 #include <vofdem/core/physics.h>
+#include <vofdem/fluid/phase_fields.h>
 
 #include <memory>
 #include <string>
@@ -29,10 +30,12 @@ namespace vofdem
    * with CG-AMG), then an upwind low-order flux plus a limited (Zalesak FCT) central and
    * compression flux. The update is exactly flux-conservative, and bounded in [0, 1] for a
    * Courant number below 1 (doc/models.md, "Free surface"). It gives the mixture density
-   * and viscosity to the fluid through a CoefficientSource.
+   * and viscosity to the fluid through a CoefficientSource. With the CFD-DEM coupling in the
+   * scene, alpha_f is the coupling's field (FluidFractionSource), and alpha_1 gives the
+   * coupling the mixture at the grains (MixtureSource).
    */
   template <int dim>
-  class PhaseFraction : public Physics<dim>
+  class PhaseFraction : public Physics<dim>, public MixtureSource<dim>
   {
   public:
     static void
@@ -119,6 +122,13 @@ namespace vofdem
      */
     void
     interface_band(const unsigned int band, dealii::Vector<float> &indicator) const;
+
+    /** alpha_1 by active cell index (owned and ghost cells). */
+    const std::vector<double> &
+    cell_phase_fraction() const override;
+
+    typename MixtureSource<dim>::Phases
+    phases() const override;
 
   private:
     /** bubble_area, bubble_center_y, rise_velocity, circularity. */

@@ -52,7 +52,8 @@ namespace vofdem
       for (unsigned int k = 0; k < b.n; ++k)
         {
           double *const          props    = b.properties[k];
-          const double           m_added  = coefficient * fluid.density * b.volume[k];
+          const double           rho      = b.density ? b.density[k] : fluid.density;
+          const double           m_added  = coefficient * rho * b.volume[k];
           const double           t_before = props[previous_slot + dim];
           const auto            &u        = b.fluid_velocity[k];
           dealii::Tensor<1, dim> f;
