@@ -75,5 +75,5 @@ vofdem_error_test(bad_input/fluid_force_on_weak_no_slip PRM bad_input/fluid_forc
 vofdem_error_test(bad_input/coupling_unknown_force PRM bad_input/coupling_unknown_force.prm MESSAGE "entry named Forces" "pressure gradient|virtual mass|viscous")
 vofdem_error_test(bad_input/coupling_unknown_lift PRM bad_input/coupling_unknown_lift.prm MESSAGE "entry named Lift model" "none|constant")
 # Three phases (VOF and coupling together): one source of alpha_f.
-vofdem_error_test(bad_input/vof_void_fraction_with_coupling PRM bad_input/vof_void_fraction_with_coupling.prm MESSAGE "`subsection Void fraction` in `subsection VOF` is given, but `subsection Coupling` computes alpha_f from the grains")
+vofdem_error_test(bad_input/vof_void_fraction_with_coupling PRM bad_input/vof_void_fraction_with_coupling.prm MESSAGE "`subsection Void fraction` in `subsection VOF` is for `Velocity = function`" "from the grains of `subsection Coupling`): remove it.")
 vofdem_error_test(bad_input/vof_fluid_void_fraction PRM bad_input/vof_fluid_void_fraction.prm MESSAGE "`subsection Void fraction` in `subsection Fluid` prescribes alpha_f")

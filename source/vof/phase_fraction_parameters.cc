@@ -226,7 +226,8 @@ namespace vofdem
     check_input(!d.use_fluid || (d.constant_void_fraction && d.void_fraction_value == 1),
                 "`subsection Void fraction` in `" + where +
                   "` is for `Velocity = "
-                  "function`; with the fluid's velocity alpha_f comes from the fluid.");
+                  "function`; with the fluid's velocity alpha_f comes from the fluid (and "
+                  "from the grains of `subsection Coupling`): remove it.");
     check_input(!d.constant_void_fraction || d.void_fraction_value > 0,
                 "`subsection Void fraction` in `" + where + "` must be > 0.");
     prm.leave_subsection();
