@@ -406,3 +406,10 @@ vofdem_reference_test(vof/grain_through_surface PRM scenes/vof_grain_through_sur
 vofdem_reference_test(vof/grain_through_surface_np2 PRM scenes/vof_grain_through_surface.prm RANKS 2
   CHECKS "${_three_phase},mean_particle_velocity_z=-0.18416:0.03,total_pressure_force=4.109e-5:0.01,mean_particle_velocity_z=-0.184235707004387:1e-8")
 vofdem_restart_test(vof/grain_through_surface_restart_np1 PRM scenes/vof_grain_through_surface_restart.prm RANKS 1 SPLIT_STEP 40)
+# Adaptive: the interface and the grain's void fraction indicators combined, 2 cm cells
+# refined once. Measured: water volume drift 1.9e-16 at most (the coarsening's averages),
+# alpha_1 in [0, 1] to 1.2e-16, the velocity at 0.15 s -0.184951 m/s (uniform 1 cm mesh:
+# -0.185061, 6e-4 apart). Restart on one rank bit-identical through the adaptations.
+vofdem_reference_test(vof/grain_through_surface_amr PRM scenes/vof_grain_through_surface_amr.prm
+  CHECKS "${_three_phase},mean_particle_velocity_z=-0.185061:2e-3,mean_particle_velocity_z=-0.184950640331414:1e-12")
+vofdem_restart_test(vof/grain_through_surface_amr_restart_np1 PRM scenes/vof_grain_through_surface_amr_restart.prm RANKS 1 SPLIT_STEP 50)

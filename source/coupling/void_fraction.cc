@@ -222,8 +222,13 @@ namespace vofdem
     d.transfer = std::make_unique<
       parallel::distributed::SolutionTransfer<dim, LinearAlgebra::distributed::Vector<double>>>(
       d.dof_handler);
+    // both time levels: after a mesh change at the checkpoint's step, alpha_f of the grains
+    // now is computed already, and the old one is what the next fluid step's rate needs
     d.fluid_fraction.update_ghost_values();
-    d.transfer->prepare_for_serialization(d.fluid_fraction);
+    d.fluid_fraction_old.update_ghost_values();
+    d.transfer->prepare_for_serialization(
+      std::vector<const LinearAlgebra::distributed::Vector<double> *>{&d.fluid_fraction,
+                                                                      &d.fluid_fraction_old});
   }
 
 
@@ -234,7 +239,7 @@ namespace vofdem
   {
     std::ostringstream out;
     out << std::setprecision(17) << data->d_max << ' ' << data->filter_length << ' '
-        << data->time_of_new;
+        << data->time_of_new << ' ' << data->time_of_old;
     return out.str();
   }
 
@@ -245,7 +250,8 @@ namespace vofdem
   VoidFraction<dim>::load_state(const std::string &state)
   {
     std::istringstream in(state);
-    in >> data->restored_d_max >> data->restored_filter_length >> data->time_of_new;
+    in >> data->restored_d_max >> data->restored_filter_length >> data->time_of_new >>
+      data->time_of_old;
     AssertThrow(!in.fail(),
                 ExcMessage("The checkpoint has no state of `subsection Coupling` (it was written "
                            "by an older vofdem): start the run again."));
@@ -266,10 +272,16 @@ namespace vofdem
       parallel::distributed::SolutionTransfer<dim, LinearAlgebra::distributed::Vector<double>>>(
       d.dof_handler);
     d.fluid_fraction.zero_out_ghost_values();
-    d.transfer->deserialize(d.fluid_fraction);
+    d.fluid_fraction_old.zero_out_ghost_values();
+    std::vector<LinearAlgebra::distributed::Vector<double> *> levels{&d.fluid_fraction,
+                                                                     &d.fluid_fraction_old};
+    d.transfer->deserialize(levels);
     d.transfer.reset();
-    d.constraints.distribute(d.fluid_fraction);
-    d.fluid_fraction.update_ghost_values();
+    for (auto *v : {&d.fluid_fraction, &d.fluid_fraction_old})
+      {
+        d.constraints.distribute(*v);
+        v->update_ghost_values();
+      }
     prepare();
     compute(context.time.time);
   }
