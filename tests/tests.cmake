@@ -392,7 +392,7 @@ vofdem_convergence_test(fluid/poiseuille_weak_q1 PRM scenes/poiseuille_weak_q1.p
 # m dv/dt = -(m - rho_a V) g - gamma(|v|) v with Koch-Hill gamma at alpha_f = 0.9987 in air
 # (RK4, -0.489057 m/s; free fall without drag -0.490265, 2.5e-3 away) within 2e-4
 # (measured -0.489077, 4e-5), and the air's buoyancy rho_a V_p g = 4.931e-8 N
-# (total_pressure_force: 4.934e-8 at 0.01 s, 5.35e-8 at 0.05 s with the pressure gradient of
+# (total_pressure_force: 4.9385e-8 at 0.01 s, 5.35e-8 at 0.05 s with the pressure gradient of
 # the air the grain drags along; within 15 %, and below 6e-8 on every row: water's would be
 # 4.1e-5). In water (0.25 s): the Koch-Hill terminal
 # velocity at the grain's alpha_f 0.9987, 0.18416 m/s, within 3 % (measured 0.184236,
