@@ -85,3 +85,6 @@ vofdem_error_test(bad_input/coupling_chepil_negative_ratio PRM bad_input/couplin
 vofdem_error_test(bad_input/coupling_depth_ratio PRM bad_input/coupling_depth_ratio.prm MESSAGE "`Depth to diameter ratio`" "must be larger than 1")
 vofdem_error_test(bad_input/coupling_lift_without_fluid PRM bad_input/coupling_lift_without_fluid.prm MESSAGE "the scene has no fluid")
 vofdem_error_test(bad_input/coupling_lift_without_gravity PRM bad_input/coupling_lift_without_gravity.prm MESSAGE "needs a `Gravity`")
+# Three phases (VOF and coupling together): one source of alpha_f.
+vofdem_error_test(bad_input/vof_void_fraction_with_coupling PRM bad_input/vof_void_fraction_with_coupling.prm MESSAGE "`subsection Void fraction` in `subsection VOF` is for `Velocity = function`" "from the grains of `subsection Coupling`): remove it.")
+vofdem_error_test(bad_input/vof_fluid_void_fraction PRM bad_input/vof_fluid_void_fraction.prm MESSAGE "`subsection Void fraction` in `subsection Fluid` prescribes alpha_f")

@@ -130,12 +130,18 @@ namespace vofdem
                 "has no fluid (enable `subsection Fluid`) or set them to `none`.");
     if (fluid == nullptr)
       return;
-    // The forces read the fluid's constants (a constant density and viscosity).
+    // The forces read the fluid's constants (a constant density and viscosity), or with
+    // the VOF the mixture at each grain (the VOF overwrites the fluid's density and
+    // viscosity, so those of `subsection Fluid` do not matter then).
     const auto constants = fluid->constants();
-    check_input(constants.has_constant_density,
+    d.mixture            = context.template find<MixtureSource<dim>>();
+    d.batch.mixture      = d.mixture != nullptr;
+    if (d.mixture != nullptr)
+      d.phases = d.mixture->phases();
+    check_input(d.mixture != nullptr || constants.has_constant_density,
                 "`subsection Coupling` needs a constant `Density` in `subsection Fluid` (a "
                 "number in its `Function expression`).");
-    check_input(constants.has_constant_viscosity,
+    check_input(d.mixture != nullptr || constants.has_constant_viscosity,
                 "`subsection Coupling` needs a constant `Viscosity` in `subsection Fluid` (a "
                 "number in its `Function expression`).");
     d.rho                               = constants.density;
@@ -226,8 +232,13 @@ namespace vofdem
     d.transfer = std::make_unique<
       parallel::distributed::SolutionTransfer<dim, LinearAlgebra::distributed::Vector<double>>>(
       d.dof_handler);
+    // both time levels: after a mesh change at the checkpoint's step, alpha_f of the grains
+    // now is computed already, and the old one is what the next fluid step's rate needs
     d.fluid_fraction.update_ghost_values();
-    d.transfer->prepare_for_serialization(d.fluid_fraction);
+    d.fluid_fraction_old.update_ghost_values();
+    d.transfer->prepare_for_serialization(
+      std::vector<const LinearAlgebra::distributed::Vector<double> *>{&d.fluid_fraction,
+                                                                      &d.fluid_fraction_old});
   }
 
 
@@ -238,7 +249,7 @@ namespace vofdem
   {
     std::ostringstream out;
     out << std::setprecision(17) << data->d_max << ' ' << data->filter_length << ' '
-        << data->time_of_new;
+        << data->time_of_new << ' ' << data->time_of_old;
     return out.str();
   }
 
@@ -249,7 +260,8 @@ namespace vofdem
   VoidFraction<dim>::load_state(const std::string &state)
   {
     std::istringstream in(state);
-    in >> data->restored_d_max >> data->restored_filter_length >> data->time_of_new;
+    in >> data->restored_d_max >> data->restored_filter_length >> data->time_of_new >>
+      data->time_of_old;
     AssertThrow(!in.fail(),
                 ExcMessage("The checkpoint has no state of `subsection Coupling` (it was written "
                            "by an older vofdem): start the run again."));
@@ -270,12 +282,45 @@ namespace vofdem
       parallel::distributed::SolutionTransfer<dim, LinearAlgebra::distributed::Vector<double>>>(
       d.dof_handler);
     d.fluid_fraction.zero_out_ghost_values();
-    d.transfer->deserialize(d.fluid_fraction);
+    d.fluid_fraction_old.zero_out_ghost_values();
+    std::vector<LinearAlgebra::distributed::Vector<double> *> levels{&d.fluid_fraction,
+                                                                     &d.fluid_fraction_old};
+    d.transfer->deserialize(levels);
     d.transfer.reset();
-    d.constraints.distribute(d.fluid_fraction);
-    d.fluid_fraction.update_ghost_values();
+    for (auto *v : {&d.fluid_fraction, &d.fluid_fraction_old})
+      {
+        d.constraints.distribute(*v);
+        v->update_ghost_values();
+      }
     prepare();
     compute(context.time.time);
+  }
+
+
+
+  template <int dim>
+  const DoFHandler<dim, dim> &
+  VoidFraction<dim>::fluid_fraction_dofs() const
+  {
+    return data->dof_handler;
+  }
+
+
+
+  template <int dim>
+  const LinearAlgebra::distributed::Vector<double> &
+  VoidFraction<dim>::fluid_fraction() const
+  {
+    return data->fluid_fraction;
+  }
+
+
+
+  template <int dim>
+  double
+  VoidFraction<dim>::minimum_fluid_fraction() const
+  {
+    return data->alpha_min;
   }
 
 
