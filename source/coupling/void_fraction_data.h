@@ -195,7 +195,7 @@ namespace vofdem
       std::vector<double> diameter, volume, void_fraction, drag_coefficient, random_normal,
         rms_ratio, intensity, bed_surface, density, viscosity;
       /** Fill density and viscosity (the VOF's mixture at the grains)? */
-      bool mixture = false;
+      bool                                mixture = false;
       std::vector<dealii::Tensor<1, dim>> velocity, fluid_velocity, pressure_gradient,
         stress_divergence, fluid_fraction_gradient, force, total, reaction;
       std::vector<dealii::Tensor<2, dim>> velocity_gradient;

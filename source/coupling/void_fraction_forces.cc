@@ -256,9 +256,11 @@ namespace vofdem
                 // lies in the band of `subsection Bed surface` and grows upwards (the top of a
                 // bed, not its underside at a plate); there the seed's alpha_f of the mean drag
                 // if `Drag void fraction` > 0
+                // (in a three-phase scene only grains in water: alpha_1 of the cell >= 1/2)
                 const bool surface =
-                  !d.bed_band || (alpha[k] >= d.bed_alpha_range[0] &&
-                                  alpha[k] <= d.bed_alpha_range[1] && grad_alpha[k] * d.up > 0);
+                  (!d.bed_band || (alpha[k] >= d.bed_alpha_range[0] &&
+                                   alpha[k] <= d.bed_alpha_range[1] && grad_alpha[k] * d.up > 0)) &&
+                  (alpha_1 == nullptr || water(cell->active_cell_index()) >= 0.5);
                 b.bed_surface[k] = surface ? 1. : 0.;
                 if (surface && d.bed_drag_alpha > 0)
                   b.void_fraction[k] = std::max(d.bed_drag_alpha, d.alpha_min);
@@ -276,6 +278,8 @@ namespace vofdem
                             b.diameter.data(),
                             b.velocity.data(),
                             b.fluid_velocity.data(),
+                            alpha_1 != nullptr ? b.density.data() : nullptr,
+                            alpha_1 != nullptr ? b.viscosity.data() : nullptr,
                             b.bed_surface.data(),
                             b.random_normal.data(),
                             b.rms_ratio.data(),

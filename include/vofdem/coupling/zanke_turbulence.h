@@ -54,6 +54,8 @@ namespace vofdem
          const double                 *diameter,
          const dealii::Tensor<1, dim> *velocity,
          const dealii::Tensor<1, dim> *fluid_velocity,
+         const double                 *density,
+         const double                 *viscosity,
          const double                 *bed_surface,
          double                       *random_normal,
          double                       *rms_ratio,

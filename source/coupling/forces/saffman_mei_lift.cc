@@ -66,9 +66,11 @@ namespace vofdem
     void
     compute(const FluidAtGrains<dim> &fluid, const GrainBatch<dim> &b) const override
     {
-      const double rho = fluid.density, mu = fluid.viscosity;
       for (unsigned int k = 0; k < b.n; ++k)
         {
+          // the constant fluid, or the mixture at the grain (three phases)
+          const double               rho    = b.density ? b.density[k] : fluid.density;
+          const double               mu     = b.viscosity ? b.viscosity[k] : fluid.viscosity;
           const dealii::Tensor<1, 3> w      = vorticity<dim>(b.velocity_gradient[k]);
           const double               w_norm = w.norm();
           dealii::Tensor<1, 3>       ur;

@@ -83,13 +83,16 @@ namespace vofdem
                              const double             *diameter,
                              const Tensor<1, dim>     *velocity,
                              const Tensor<1, dim>     *fluid_velocity,
+                             const double             *density,
+                             const double             *viscosity,
                              const double             *bed_surface,
                              double                   *random_normal,
                              double                   *rms_ratio,
                              double                   *intensity) const
   {
-    const std::uint64_t k  = draw(fluid);
-    const double        nu = fluid.viscosity / fluid.density;
+    const std::uint64_t k = draw(fluid);
+    // nu of the constant fluid, or of the mixture at each grain (three phases)
+    const double nu_fluid = density == nullptr ? fluid.viscosity / fluid.density : 0.;
     for (unsigned int j = 0; j < n; ++j)
       {
         if (bed_surface[j] == 0)
@@ -98,7 +101,8 @@ namespace vofdem
             continue;
           }
         random_normal[j] = CounterRandom::normal(seed, id[j], k);
-        const auto t =
+        const double nu  = density == nullptr ? nu_fluid : viscosity[j] / density[j];
+        const auto   t =
           Zanke::turbulence((fluid_velocity[j] - velocity[j]).norm(), diameter[j], nu, h_over_d);
         rms_ratio[j] = t.rms_ratio;
         intensity[j] = t.intensity;
