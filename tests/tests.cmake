@@ -302,7 +302,7 @@ vofdem_reference_test(coupling/lift_third_law_np2 PRM scenes/coupling_lift_third
   CHECKS "momentum_balance_error<=1e-14,mean_particle_velocity_z=-0.0373042612635631:1e-10")
 # A restart repeats the run bit for bit: n depends on the step number, which the checkpoint
 # keeps; the lifts' reaction is spread again from the grains' reaction_force slot.
-vofdem_restart_test(coupling/lift_restart PRM scenes/coupling_lift_third_law.prm RANKS 1 SPLIT_STEP 10)
+vofdem_restart_test(coupling/lift_restart PRM scenes/coupling_lift_restart.prm RANKS 1 SPLIT_STEP 10)
 vofdem_reference_test(coupling/virtual_mass PRM scenes/coupling_virtual_mass.prm
   CHECKS "mean_particle_velocity_z=-0.00491235872154980:1e-6,mean_particle_velocity_z=-0.00491235970791238:1e-12")
 # Pressure-gradient and viscous forces on fixed grains in Poiseuille flow (last row: each within
