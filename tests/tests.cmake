@@ -317,7 +317,7 @@ vofdem_reference_test(coupling/lift_third_law_np2 PRM scenes/coupling_lift_third
   CHECKS "momentum_balance_error<=1e-14,mean_particle_velocity_z=-0.0373042612635631:1e-10")
 # A restart repeats the run bit for bit: n depends on the step number, which the checkpoint
 # keeps; the lifts' reaction is spread again from the grains' reaction_force slot.
-vofdem_restart_test(coupling/lift_restart PRM scenes/coupling_lift_third_law.prm RANKS 1 SPLIT_STEP 10)
+vofdem_restart_test(coupling/lift_restart PRM scenes/coupling_lift_restart.prm RANKS 1 SPLIT_STEP 10)
 vofdem_reference_test(coupling/virtual_mass PRM scenes/coupling_virtual_mass.prm
   CHECKS "mean_particle_velocity_z=-0.00491235872154980:1e-6,mean_particle_velocity_z=-0.00491235970791238:1e-12")
 # Pressure-gradient and viscous forces on fixed grains in Poiseuille flow (last row: each within
@@ -461,3 +461,7 @@ vofdem_restart_test(vof/grain_through_surface_restart_np1 PRM scenes/vof_grain_t
 vofdem_reference_test(vof/grain_through_surface_amr PRM scenes/vof_grain_through_surface_amr.prm
   CHECKS "${_three_phase},mean_particle_velocity_z=-0.185061:2e-3,mean_particle_velocity_z=-0.184950640331414:1e-12")
 vofdem_restart_test(vof/grain_through_surface_amr_restart_np1 PRM scenes/vof_grain_through_surface_amr_restart.prm RANKS 1 SPLIT_STEP 50)
+# The adaptive scene on 2 ranks (the mesh may differ by a few cells where a partition
+# boundary splits a family: physics checks only).
+vofdem_reference_test(vof/grain_through_surface_amr_np2 PRM scenes/vof_grain_through_surface_amr.prm RANKS 2
+  CHECKS "${_three_phase},mean_particle_velocity_z=-0.185061:2e-3")
