@@ -74,6 +74,9 @@ vofdem_error_test(bad_input/fluid_force_on_weak_no_slip PRM bad_input/fluid_forc
 # The moved postprocessing entries: listed without their physics, a one-line error naming
 # the postprocessor and the physics; at their old place, deal.II's error for an unknown entry.
 vofdem_error_test(bad_input/postprocess_bubble_without_vof PRM bad_input/postprocess_bubble_without_vof.prm MESSAGE "The `bubble` postprocessor in `List` of `subsection Postprocess` needs the free surface" "`subsection VOF`")
+vofdem_error_test(bad_input/postprocess_negative_interval PRM bad_input/postprocess_negative_interval.prm MESSAGE "`Interval` in `subsection Postprocess / subsection Flow rates` must be a time >= 0")
+# A number that is not finite (parse_number, every hand-converted prm number).
+vofdem_error_test(bad_input/dem_not_finite PRM bad_input/dem_not_finite.prm MESSAGE "`Young's modulus` in `subsection DEM`: 'inf' is not a number")
 vofdem_error_test(bad_input/fluid_pressure_points_old_place PRM bad_input/fluid_pressure_points_old_place.prm MESSAGE "No entry with name <Pressure points>" "Did you mean `Pressure points` in `subsection Postprocess / subsection Pressure probes`?")
 # The coupling's force models: a name no model is registered under is refused with the allowed ones.
 vofdem_error_test(bad_input/coupling_unknown_force PRM bad_input/coupling_unknown_force.prm MESSAGE "entry named Forces" "pressure gradient|saffman-mei|virtual mass|viscous")
@@ -83,6 +86,7 @@ vofdem_error_test(bad_input/coupling_unknown_lift PRM bad_input/coupling_unknown
 vofdem_error_test(bad_input/coupling_zanke_negative_prefactor PRM bad_input/coupling_zanke_negative_prefactor.prm MESSAGE "`Prefactor` in `subsection Coupling / subsection Zanke lift` must not be negative")
 vofdem_error_test(bad_input/coupling_chepil_negative_ratio PRM bad_input/coupling_chepil_negative_ratio.prm MESSAGE "`Lift to drag ratio` in `subsection Coupling / subsection Chepil lift` must not be negative")
 vofdem_error_test(bad_input/coupling_depth_ratio PRM bad_input/coupling_depth_ratio.prm MESSAGE "`Depth to diameter ratio`" "must be larger than 1")
+vofdem_error_test(bad_input/coupling_bed_band_reversed PRM bad_input/coupling_bed_band_reversed.prm MESSAGE "`Minimum void fraction` exceeds `Maximum void fraction`" "subsection Bed surface")
 vofdem_error_test(bad_input/coupling_lift_without_fluid PRM bad_input/coupling_lift_without_fluid.prm MESSAGE "the scene has no fluid")
 vofdem_error_test(bad_input/coupling_lift_without_gravity PRM bad_input/coupling_lift_without_gravity.prm MESSAGE "needs a `Gravity`")
 # Three phases (VOF and coupling together): one source of alpha_f.

@@ -172,7 +172,7 @@ namespace vofdem
     data->bed_drag_alpha     = prm.get_double("Drag void fraction");
     prm.leave_subsection();
     // the band looks at grad alpha_f too (the top of the bed, where it grows upwards)
-    if (data->bed_band && (data->needs.bed_turbulence || data->needs.fluid_fraction_gradient))
+    if (data->bed_band && data->needs.bed_turbulence)
       data->needs.fluid_fraction_gradient = true;
     check_input(data->bed_alpha_range[0] <= data->bed_alpha_range[1],
                 "`Minimum void fraction` exceeds `Maximum void fraction` in `" + where +
