@@ -94,6 +94,18 @@ vofdem_scene_test(scenes/dem_settle_5k_shipped PRM scenes/dem-settle-5k.prm RANK
   OUTPUT scenes/dem-settle-5k.output IGNORE "wall_time,cells,dofs" EVERY 20)
 vofdem_scene_test(scenes/dem_settle_shipped PRM scenes/dem-settle.prm
   OUTPUT scenes/dem-settle.output IGNORE "wall_time,cells,dofs" EVERY 50)
+# `Statistics interval = 20` (a row every 20th step): the same rows as above, on 1 and 2 ranks
+# (without a row the DEM reduces its move and starts its ghost exchange itself), and a
+# restart split at a step between rows (the resumed run drops the first run's last row, off
+# the grid, and goes on with the same rows as the uninterrupted run).
+# (scenes/dem-settle-5k-np1.output: the rows of every 20th step of tests/scenes/dem-settle-5k.prm
+# run on one rank with a row every step)
+vofdem_scene_test(scenes/statistics_interval PRM scenes/dem-settle-5k-interval.prm
+  OUTPUT scenes/dem-settle-5k-np1.output IGNORE "wall_time,cells,dofs")
+vofdem_scene_test(scenes/statistics_interval_np2 PRM scenes/dem-settle-5k-interval.prm RANKS 2
+  OUTPUT scenes/dem-settle-5k.output IGNORE "wall_time,cells,dofs")
+vofdem_restart_test(scenes/statistics_interval_restart PRM scenes/dem-settle-5k-interval-restart.prm
+  RANKS 1 SPLIT_STEP 150)
 vofdem_reference_test(dem/weir_rebound PRM scenes/dem_weir_rebound.prm
   CHECKS "mean_particle_velocity_x=0.8660254:3e-3,mean_particle_velocity_z=0.5:5e-3,particle_kinetic_energy=5.235987756e-06:2e-3")
 vofdem_reference_test(dem/weir_rebound_np2 PRM scenes/dem_weir_rebound.prm RANKS 2

@@ -100,6 +100,12 @@ namespace vofdem
                       Integer(0),
                       "Write fields and particles every this many steps, and at "
                       "the start and the end (0: only at the start and the end).");
+    prm.declare_entry("Statistics interval",
+                      "1",
+                      Integer(1),
+                      "Write a row of statistics.csv every this many steps, and at the first and "
+                      "the last step of a run (1: every step). A long DEM run need not pay "
+                      "for rows nobody reads; a diverging run is then found at the next row.");
     prm.declare_entry("Write fields", "true", Bool(), "Write the mesh fields.");
     prm.declare_entry("Write particles", "true", Bool(), "Write the particles.");
     prm.leave_subsection();
@@ -115,6 +121,7 @@ namespace vofdem
     overwrite       = prm.get_bool("Overwrite");
     format          = prm.get("Format");
     frequency       = prm.get_integer("Frequency");
+    statistics_interval = prm.get_integer("Statistics interval");
     write_fields    = prm.get_bool("Write fields") && format != "none";
     write_particles = prm.get_bool("Write particles");
     prm.leave_subsection();

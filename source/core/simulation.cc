@@ -710,7 +710,10 @@ namespace vofdem
     if (checkpoint.resume)
       {
         read_checkpoint();
-        statistics.open(statistics_file, time.step);
+        // (the row of the last step of the run before is dropped if it is off the grid of
+        // `Statistics interval`: the resumed run's file is the uninterrupted run's)
+        statistics.open(statistics_file,
+                        time.step % output.statistics_interval == 0 ? time.step : time.step - 1);
         postprocessing.open_files(context(), true);
       }
     else
@@ -780,23 +783,31 @@ namespace vofdem
         else if (load_balancing_due())
           repartition_by_weight();
 
-        add_statistics_row();
-        if (output.frequency > 0 && time.step % output.frequency == 0)
-          write_output();
-
-        const bool by_steps = checkpoint.frequency > 0 && time.step % checkpoint.frequency == 0;
-        const bool by_wall  = checkpoint.wall_minutes > 0 &&
-                             Utilities::MPI::max(wall_time() - last_checkpoint_wall,
-                                                 mpi_communicator) >= 60 * checkpoint.wall_minutes;
-        if (by_steps || by_wall)
-          write_checkpoint();
-        print_progress(false);
-
         const Physics<dim> *finisher = nullptr;
         for (const auto *p : physics)
           if (finisher == nullptr && p->finished())
             finisher = p;
         finished_early = finisher != nullptr;
+        const bool by_steps = checkpoint.frequency > 0 && time.step % checkpoint.frequency == 0;
+        const bool by_wall  = checkpoint.wall_minutes > 0 &&
+                             Utilities::MPI::max(wall_time() - last_checkpoint_wall,
+                                                 mpi_communicator) >= 60 * checkpoint.wall_minutes;
+        const bool last = finished_early || time.time >= end * (1 - 1e-12) ||
+                          (control.maximum_steps > 0 && time.step >= control.maximum_steps);
+
+        // A row every `Statistics interval` steps and at the last step of the run (a resume
+        // keeps the rows up to its step and goes on); the postprocessors keep their schedule.
+        if (time.step % output.statistics_interval == 0 || last)
+          add_statistics_row();
+        else
+          postprocessing.execute_if_due(context(), false);
+        if (output.frequency > 0 && time.step % output.frequency == 0)
+          write_output();
+
+        if (by_steps || by_wall)
+          write_checkpoint();
+        print_progress(false);
+
         if (finished_early)
           {
             pcout << "The stage ended at step " << time.step << ", t = " << time.time << " s ("

@@ -45,7 +45,8 @@ namespace vofdem
                       Patterns::Double(0.),
                       "Run the postprocessors at the first state, whenever the simulated time "
                       "reaches the next multiple of this (s; cycles in `Method = steady`), and "
-                      "after the last step. 0: after every step. A postprocessor's own "
+                      "after the last step. 0: after every step (with every row of statistics.csv, "
+                      "`Statistics interval` in `subsection Output`). A postprocessor's own "
                       "`Interval` in its subsection overrides it.");
     PostprocessorRegistry<dim>::instance().declare_all_parameters(prm);
     for (const auto &name : PostprocessorRegistry<dim>::instance().names())
@@ -139,16 +140,17 @@ namespace vofdem
 
   template <int dim>
   void
-  Postprocessing<dim>::execute_if_due(const SimulationContext<dim> &context)
+  Postprocessing<dim>::execute_if_due(const SimulationContext<dim> &context, const bool row)
   {
-    const double t = context.time.time;
-    if (std::none_of(postprocessors.begin(), postprocessors.end(), [t](const Scheduled &s) {
-          return s.due(t);
-        }))
+    const double t   = context.time.time;
+    const auto   due = [t, row](const Scheduled &s) {
+      return s.due(t) && (row || s.interval > 0);
+    };
+    if (std::none_of(postprocessors.begin(), postprocessors.end(), due))
       return;
     SectionTimer::Scope scope(context.timer, "postprocess");
     for (auto &s : postprocessors)
-      if (s.due(t))
+      if (due(s))
         {
           s.postprocessor->execute(context);
           s.last_time = t;

@@ -38,6 +38,8 @@ namespace vofdem
     bool         overwrite       = false;
     std::string  format          = "vtu";
     unsigned int frequency       = 1;
+    /** A statistics.csv row every this many steps (and at the start, the end, checkpoints). */
+    unsigned int statistics_interval = 1;
     bool         write_fields    = true;
     bool         write_particles = true;
 

@@ -50,9 +50,11 @@ namespace vofdem
     open_files(const SimulationContext<dim> &context, const bool resume);
 
     /** Execute the postprocessors whose output is due at the present state (before the
-        statistics row of the step). */
+        statistics row of the step). Without `row` (a step that writes no statistics row,
+        `Statistics interval` in `subsection Output`), only those with an `Interval` > 0:
+        an interval of 0 means with every row. */
     void
-    execute_if_due(const SimulationContext<dim> &context);
+    execute_if_due(const SimulationContext<dim> &context, const bool row = true);
 
     /**
      * At the end of a run, after its last statistics row and checkpoint: execute those
