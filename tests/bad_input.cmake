@@ -92,3 +92,9 @@ vofdem_error_test(bad_input/coupling_lift_without_gravity PRM bad_input/coupling
 # Three phases (VOF and coupling together): one source of alpha_f.
 vofdem_error_test(bad_input/vof_void_fraction_with_coupling PRM bad_input/vof_void_fraction_with_coupling.prm MESSAGE "`subsection Void fraction` in `subsection VOF` is for `Velocity = function`" "from the grains of `subsection Coupling`): remove it.")
 vofdem_error_test(bad_input/vof_fluid_void_fraction PRM bad_input/vof_fluid_void_fraction.prm MESSAGE "`subsection Void fraction` in `subsection Fluid` prescribes alpha_f")
+# Periodic boundaries.
+vofdem_error_test(bad_input/periodic_with_fluid_condition PRM bad_input/periodic_with_fluid_condition.prm MESSAGE "Boundary 'xmax' is periodic" "remove `Fluid = no-slip`")
+vofdem_error_test(bad_input/periodic_fluid_without_pair PRM bad_input/periodic_fluid_without_pair.prm MESSAGE "`Fluid = periodic` in `subsection Boundary conditions / subsection ymax`" "`Periodic boundaries` in `subsection Mesh`")
+vofdem_error_test(bad_input/periodic_faces_do_not_match PRM bad_input/periodic_faces_do_not_match.prm MESSAGE "'xmin:ymax' of `Periodic boundaries`" "do not match face by face")
+vofdem_error_test(bad_input/periodic_with_vof PRM bad_input/periodic_with_vof.prm MESSAGE "`subsection VOF` does not take periodic boundaries yet")
+vofdem_error_test(bad_input/periodic_pair_twice PRM bad_input/periodic_pair_twice.prm MESSAGE "each boundary may be in one pair only")

@@ -141,6 +141,30 @@ vofdem_reference_test(dem/chung_ooi_3 PRM scenes/dem_chung_ooi_3.prm
 # levels. 2D has variable alpha_f, mu and an exchange term. Stabilised Q1/Q1: pressure 3/2
 # in theory (observed 1.65). 3D Q2/Q1 pressure superconverges on these uniform meshes
 # (observed 2.9 at 8^3 cells), so it is checked as "at least 2".
+# Periodic boundaries (`Periodic boundaries` in `subsection Mesh`). A channel periodic in x,
+# driven by a body force, no-slip bed and slip lid: u = 10 (2 y - y^2) is in the Q2 space, so
+# the errors are at solver tolerance, the bed's force is f H L = 4 and the flow rate through
+# the periodic faces 20/3; with one face pair refined on one side only (hanging nodes across
+# the periodic boundary); in 3D periodic in x and y, on 1 and 2 ranks.
+set(_periodic_exact "velocity_error_l2@1:1<=1e-12,pressure_error_l2@1:1<=1e-12,force_x=4:1e-12,flow_rate_xmax=6.666666666666667:1e-12,flow_rate_xmin=-6.666666666666667:1e-12")
+vofdem_reference_test(fluid/periodic_channel PRM scenes/fluid_periodic_channel.prm
+  CHECKS "${_periodic_exact}")
+vofdem_reference_test(fluid/periodic_channel_amr PRM scenes/fluid_periodic_channel_amr.prm
+  CHECKS "${_periodic_exact},cells=44:0")
+vofdem_reference_test(fluid/periodic_channel_3d PRM scenes/fluid_periodic_channel_3d.prm
+  CHECKS "${_periodic_exact},|flow_rate_ymin|<=1e-12")
+vofdem_reference_test(fluid/periodic_channel_3d_np2 PRM scenes/fluid_periodic_channel_3d.prm RANKS 2
+  CHECKS "${_periodic_exact},|flow_rate_ymin|<=1e-12")
+# The Taylor-Green vortex in a doubly periodic box (BDF2, Q2/Q1): convection and pressure
+# across the periodic faces. Observed orders of levels 4 -> 5 at t = 1: velocity 4.0, pressure
+# 2.1; the kinetic energy at t = 1 is pi^2 exp(-0.2) = 8.08055 within 5e-4 at 16 x 16 cells
+# (8.07754 seen) on 1 and 2 ranks.
+vofdem_convergence_test(fluid/taylor_green PRM scenes/fluid_taylor_green.prm LEVELS "3 4 5"
+  ORDERS "velocity_error_l2>=3,pressure_error_l2=2")
+vofdem_reference_test(fluid/taylor_green_energy PRM scenes/fluid_taylor_green.prm
+  CHECKS "fluid_kinetic_energy=8.080548643885654:5e-4,velocity_error_l2<=0.0126")
+vofdem_reference_test(fluid/taylor_green_energy_np2 PRM scenes/fluid_taylor_green.prm RANKS 2
+  CHECKS "fluid_kinetic_energy=8.080548643885654:5e-4,velocity_error_l2<=0.0126")
 vofdem_convergence_test(fluid/mms_2d_taylor_hood PRM scenes/mms_2d.prm LEVELS "2 3 4 5"
   ORDERS "velocity_error_l2=3,velocity_error_h1=2,pressure_error_l2=2")
 vofdem_convergence_test(fluid/mms_2d_q1q1 PRM scenes/mms_2d_q1q1.prm LEVELS "3 4 5 6"

@@ -1,6 +1,11 @@
 // Mesh generators: box, weir channel (seed Tables 2-3), gmsh input.
 #include <deal.II/distributed/tria.h>
 
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_tools.h>
+
+#include <deal.II/lac/affine_constraints.h>
+
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/grid_tools.h>
@@ -263,6 +268,17 @@ namespace vofdem
 
 
 
+  bool
+  BoundaryInfo::is_periodic(const types::boundary_id id) const
+  {
+    for (const auto &p : periodic)
+      if (p.first == id || p.second == id)
+        return true;
+    return false;
+  }
+
+
+
   std::vector<std::string>
   BoundaryInfo::all_names() const
   {
@@ -297,6 +313,14 @@ namespace vofdem
                       "0",
                       Patterns::Integer(0, 20),
                       "Global refinements of the coarse mesh before the run.");
+    prm.declare_entry("Periodic boundaries",
+                      "",
+                      Patterns::Anything(),
+                      "Comma-separated pairs `a:b` of boundary names that are one boundary "
+                      "by translation along an axis (e.g. `xmin:xmax, ymin:ymax` of a box): "
+                      "the fluid flows out of one and into the other. Grains do not cross "
+                      "them yet (give them `Particles = wall` or `symmetry`); the phase "
+                      "fraction and the scalar field do not take them yet.");
     prm.declare_entry("Boundary names",
                       "",
                       Patterns::Anything(),
@@ -359,6 +383,7 @@ namespace vofdem
     type               = prm.get("Type");
     initial_refinement = prm.get_integer("Initial global refinement");
     boundary_names     = prm.get("Boundary names");
+    periodic_boundaries = prm.get("Periodic boundaries");
     prm.enter_subsection("Box");
     lower                 = get_double_list(prm, "Lower corner");
     upper                 = get_double_list(prm, "Upper corner");
@@ -471,6 +496,22 @@ namespace vofdem
       check_input(unique.insert(entry.second).second,
                   "`Boundary names` in `subsection Mesh` gives the name '" + entry.second +
                     "' to two boundaries; names must be unique.");
+
+    const std::string where = "`Periodic boundaries` in `subsection Mesh`";
+    for (const auto &pair : split_and_trim(periodic_boundaries, ','))
+      {
+        const auto colon = pair.find(':');
+        check_input(colon != std::string::npos,
+                    where + ": '" + pair + "' is not of the form `a:b` (two boundary names).");
+        PeriodicPair p;
+        p.first  = info.id(trim(pair.substr(0, colon)), "Periodic boundaries");
+        p.second = info.id(trim(pair.substr(colon + 1)), "Periodic boundaries");
+        check_input(p.first != p.second && !info.is_periodic(p.first) &&
+                      !info.is_periodic(p.second),
+                    where + ": each boundary may be in one pair only, paired with another "
+                            "boundary ('" + pair + "').");
+        info.periodic.push_back(p);
+      }
     return info;
   }
 
@@ -480,7 +521,7 @@ namespace vofdem
   void
   create_coarse_mesh(parallel::distributed::Triangulation<dim, dim> &tria,
                      const MeshParameters                           &p,
-                     const BoundaryInfo                             &info)
+                     BoundaryInfo                                   &info)
   {
     if (p.type == "box")
       {
@@ -531,14 +572,80 @@ namespace vofdem
       check_input(present.count(id) == 1,
                   "`Boundary names` in `subsection Mesh` names boundary id " + std::to_string(id) +
                     " ('" + name + "'), which the mesh does not have.");
+
+    // The periodic pairs: the axis from a face of the first boundary to the centre of its
+    // cell, then the faces matched by translation along it (every rank holds the whole
+    // coarse mesh, so each finds the same).
+    std::vector<GridTools::PeriodicFacePair<typename Triangulation<dim>::cell_iterator>> faces;
+    for (auto &pair : info.periodic)
+      {
+        const std::string names = "'" + info.names.at(pair.first) + ":" +
+                                  info.names.at(pair.second) + "' of `Periodic boundaries` " +
+                                  "in `subsection Mesh`";
+        unsigned int n_first = 0, n_second = 0;
+        Tensor<1, dim> offset;
+        for (const auto &cell : tria.cell_iterators_on_level(0))
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary())
+              {
+                const auto id = cell->face(f)->boundary_id();
+                if (id == pair.first && n_first++ == 0)
+                  offset = cell->face(f)->center() - cell->center();
+                n_second += id == pair.second;
+              }
+        unsigned int axis = 0;
+        for (unsigned int d = 1; d < dim; ++d)
+          if (std::abs(offset[d]) > std::abs(offset[axis]))
+            axis = d;
+        pair.direction    = axis;
+        const auto before  = faces.size();
+        bool       matched = n_first > 0 && n_first == n_second;
+        if (matched)
+          try
+            {
+              GridTools::collect_periodic_faces(tria, pair.first, pair.second, axis, faces);
+            }
+          catch (const std::exception &)
+            {
+              matched = false; // (deal.II found faces without a partner)
+            }
+        check_input(matched && faces.size() - before == n_first,
+                    "The boundaries " + names + " do not match face by face by a translation "
+                    "along axis " + std::to_string(axis) + ": they must have the same faces, "
+                    "shifted.");
+      }
+    if (!faces.empty())
+      tria.add_periodicity(faces);
   }
+
+
+
+  template <int dim>
+  void
+  add_periodicity_constraints(const DoFHandler<dim, dim>  &dof_handler,
+                              const BoundaryInfo          &info,
+                              AffineConstraints<double>   &constraints)
+  {
+    for (const auto &pair : info.periodic)
+      DoFTools::make_periodicity_constraints(
+        dof_handler, pair.first, pair.second, pair.direction, constraints);
+  }
+
+  template void
+  add_periodicity_constraints<2>(const DoFHandler<2, 2> &,
+                                 const BoundaryInfo &,
+                                 AffineConstraints<double> &);
+  template void
+  add_periodicity_constraints<3>(const DoFHandler<3, 3> &,
+                                 const BoundaryInfo &,
+                                 AffineConstraints<double> &);
 
   template void
   create_coarse_mesh<2>(parallel::distributed::Triangulation<2, 2> &,
                         const MeshParameters &,
-                        const BoundaryInfo &);
+                        BoundaryInfo &);
   template void
   create_coarse_mesh<3>(parallel::distributed::Triangulation<3, 3> &,
                         const MeshParameters &,
-                        const BoundaryInfo &);
+                        BoundaryInfo &);
 } // namespace vofdem

@@ -11,6 +11,7 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping.h>
 
+#include <vofdem/core/mesh.h>
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/lumped_projection.h>
 #include <vofdem/core/section_timer.h>
@@ -163,6 +164,8 @@ namespace vofdem
     d.constraints.clear();
     d.constraints.reinit(relevant);
     DoFTools::make_hanging_node_constraints(d.dof_handler, d.constraints);
+    // (a grain beside a periodic boundary gives its volume to both sides' nodes, which are one)
+    add_periodicity_constraints(d.dof_handler, context.boundaries, d.constraints);
     d.constraints.close();
     d.lumped_mass.reinit(d.dof_handler.locally_owned_dofs(), relevant, context.mpi_communicator);
     d.solid.reinit(d.lumped_mass);

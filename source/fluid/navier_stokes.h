@@ -62,7 +62,8 @@ namespace vofdem
     slip,
     outflow,
     pressure,
-    superficial
+    superficial,
+    periodic
   };
 
   /**

@@ -9,6 +9,7 @@
 #include <deal.II/numerics/vector_tools.h>
 
 #include <vofdem/core/exact_sum.h>
+#include <vofdem/core/mesh.h>
 
 #include "navier_stokes.h"
 #include <map>
@@ -63,6 +64,9 @@ namespace vofdem
         c.clear();
         c.reinit(relevant);
         DoFTools::make_hanging_node_constraints(dof_handler, c);
+        // (before the boundary values: a dof on a periodic face and a wall keeps its
+        // periodic constraint, and its partner the wall's)
+        add_periodicity_constraints(dof_handler, context.boundaries, c);
         std::set<types::boundary_id> slip;
         for (const auto &[id, type] : boundary_types)
           {

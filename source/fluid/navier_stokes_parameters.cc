@@ -178,7 +178,8 @@ namespace vofdem
       "Fluid",
       "unset",
       Patterns::Selection(
-        "unset|no-slip|weak no-slip|velocity|superficial velocity|slip|outflow|pressure"),
+        "unset|no-slip|weak no-slip|velocity|superficial velocity|slip|outflow|pressure|"
+        "periodic"),
       "The fluid condition: `no-slip` u = 0; `weak no-slip` u.n = 0 with "
       "the tangential u = 0 imposed weakly (Nitsche, `Weak no-slip "
       "penalty` of `subsection Fluid`): on a mesh that does not resolve the "
@@ -190,8 +191,9 @@ namespace vofdem
       "with no tangential stress (symmetry); "
       "`outflow` do-nothing (zero traction, p* = 0 on average, "
       "hydrostatic when rho = rho_ref); `pressure` traction -p* n with p* = "
-      "`Fluid pressure`. Must be set on every boundary when `subsection "
-      "Fluid` is enabled.");
+      "`Fluid pressure`; `periodic` the fluid leaves through it into its partner of "
+      "`Periodic boundaries` in `subsection Mesh` (`unset` there means the same). Must be set on every other "
+      "boundary when `subsection Fluid` is enabled.");
     prm.declare_entry("Fluid pressure",
                       "0",
                       Patterns::Double(),
@@ -317,7 +319,20 @@ namespace vofdem
       {
         const std::string here = "subsection Boundary conditions / subsection " + boundary_name;
         prm.enter_subsection(boundary_name);
-        const std::string type = prm.get("Fluid");
+        std::string type = prm.get("Fluid");
+        const bool  periodic = context.boundaries.is_periodic(id);
+        check_input(periodic == (type == "periodic" || (periodic && type == "unset")),
+                    periodic ? "Boundary '" + boundary_name +
+                                 "' is periodic (`Periodic boundaries` in `subsection Mesh`): "
+                                 "remove `Fluid = " + type + "` from `" + here + "`." :
+                               "`Fluid = periodic` in `" + here + "` needs the boundary in "
+                               "a pair of `Periodic boundaries` in `subsection Mesh`.");
+        if (periodic)
+          {
+            boundary_types[id] = FluidBoundary::periodic;
+            prm.leave_subsection();
+            continue;
+          }
         check_input(
           type != "unset",
           "Boundary '" + boundary_name +

@@ -13,6 +13,8 @@
 
 #include <vofdem/core/exact_sum.h>
 #include <vofdem/core/function.h>
+#include <vofdem/core/input_error.h>
+#include <vofdem/core/mesh.h>
 #include <vofdem/core/parameters.h>
 #include <vofdem/core/physics_registry.h>
 #include <vofdem/core/statistics.h>
@@ -58,6 +60,9 @@ namespace vofdem
   void
   ScalarField<dim>::parse_parameters(ParameterHandler &prm)
   {
+    check_input(context.boundaries.periodic.empty(),
+                "`subsection Scalar field` does not take periodic boundaries yet: remove "
+                "`Periodic boundaries` from `subsection Mesh` (or disable the scalar field).");
     prm.enter_subsection("Scalar field");
     fe = std::make_unique<FE_Q<dim>>(prm.get_integer("Degree"));
     prm.enter_subsection("Initial value");

@@ -113,6 +113,9 @@ namespace vofdem
   PhaseFraction<dim>::parse_parameters(ParameterHandler &prm)
   {
     auto &d = *data;
+    check_input(context.boundaries.periodic.empty(),
+                "`subsection VOF` does not take periodic boundaries yet: remove `Periodic "
+                "boundaries` from `subsection Mesh` (or disable the VOF).");
     prm.enter_subsection("VOF");
     d.use_fluid         = prm.get("Velocity") == "fluid";
     const auto positive = [&](const std::string &entry) {

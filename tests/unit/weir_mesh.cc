@@ -26,7 +26,7 @@ test(const unsigned int n_levels)
   const MPI_Comm         comm = MPI_COMM_WORLD;
   vofdem::MeshParameters p;
   p.type                          = "weir";
-  const vofdem::BoundaryInfo info = p.boundary_info(dim);
+  vofdem::BoundaryInfo info = p.boundary_info(dim);
 
   parallel::distributed::Triangulation<dim> tria(comm);
   vofdem::create_coarse_mesh(tria, p, info);

@@ -12,6 +12,10 @@
 
 namespace dealii
 {
+  template <int dim, int spacedim>
+  class DoFHandler;
+  template <typename number>
+  class AffineConstraints;
   namespace parallel
   {
     namespace distributed
@@ -32,6 +36,14 @@ namespace vofdem
     double                radius = 0;
   };
 
+  /** Two boundaries that are one by translation along an axis (`Periodic boundaries`). */
+  struct PeriodicPair
+  {
+    dealii::types::boundary_id first = 0, second = 0;
+    /** The axis of the translation from `first` to `second` (found from the mesh). */
+    unsigned int direction = 0;
+  };
+
   /** The names of the boundary ids of the scene's mesh. */
   struct BoundaryInfo
   {
@@ -41,6 +53,12 @@ namespace vofdem
      * half cylinder, the DFG cylinder), for the DEM's wall contacts.
      */
     std::map<dealii::types::boundary_id, BoundaryCylinder> cylinders;
+    /** The periodic pairs of `Periodic boundaries` in `subsection Mesh`. */
+    std::vector<PeriodicPair> periodic;
+
+    /** Is the boundary one side of a periodic pair? */
+    bool
+    is_periodic(const dealii::types::boundary_id id) const;
 
     /** The id of a boundary by its name; InputError naming `parameter` if unknown. */
     dealii::types::boundary_id
@@ -56,6 +74,7 @@ namespace vofdem
     std::string  type               = "box";
     unsigned int initial_refinement = 0;
     std::string  boundary_names;
+    std::string  periodic_boundaries;
 
     // box
     std::vector<double>       lower{0, 0, 0};
@@ -89,11 +108,24 @@ namespace vofdem
   /**
    * Create the coarse mesh (no global refinement yet) with boundary ids and
    * manifolds. Every boundary id of the mesh must have a name in `info` and
-   * every named id must be in the mesh, else InputError.
+   * every named id must be in the mesh, else InputError. The periodic pairs
+   * of `info` are matched face by face (InputError if they do not match), their
+   * directions set, and made periodic in the triangulation.
    */
   template <int dim>
   void
   create_coarse_mesh(dealii::parallel::distributed::Triangulation<dim, dim> &tria,
                      const MeshParameters                                   &parameters,
-                     const BoundaryInfo                                     &info);
+                     BoundaryInfo                                           &info);
+
+  /**
+   * Add the constraints of the periodic pairs of `info` (every component) to
+   * `constraints`: after the hanging-node constraints, before the boundary values
+   * (a dof of both keeps its periodic constraint).
+   */
+  template <int dim>
+  void
+  add_periodicity_constraints(const dealii::DoFHandler<dim, dim>   &dof_handler,
+                              const BoundaryInfo                   &info,
+                              dealii::AffineConstraints<double>    &constraints);
 } // namespace vofdem
