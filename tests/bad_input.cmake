@@ -98,3 +98,7 @@ vofdem_error_test(bad_input/periodic_fluid_without_pair PRM bad_input/periodic_f
 vofdem_error_test(bad_input/periodic_faces_do_not_match PRM bad_input/periodic_faces_do_not_match.prm MESSAGE "'xmin:ymax' of `Periodic boundaries`" "do not match face by face")
 vofdem_error_test(bad_input/periodic_with_vof PRM bad_input/periodic_with_vof.prm MESSAGE "`subsection VOF` does not take periodic boundaries yet")
 vofdem_error_test(bad_input/periodic_pair_twice PRM bad_input/periodic_pair_twice.prm MESSAGE "each boundary may be in one pair only")
+# Turbulence.
+vofdem_error_test(bad_input/turbulence_without_fluid PRM bad_input/turbulence_without_fluid.prm MESSAGE "`Model` in `subsection Turbulence` needs the fluid")
+vofdem_error_test(bad_input/turbulence_laplacian PRM bad_input/turbulence_laplacian.prm MESSAGE "`Viscous term = laplacian`" "use `Viscous term = stress`")
+vofdem_error_test(bad_input/turbulence_smagorinsky_zero PRM bad_input/turbulence_smagorinsky_zero.prm MESSAGE "`Smagorinsky constant` in `subsection Turbulence` must be > 0")

@@ -155,6 +155,23 @@ vofdem_reference_test(fluid/periodic_channel_3d PRM scenes/fluid_periodic_channe
   CHECKS "${_periodic_exact},|flow_rate_ymin|<=1e-12")
 vofdem_reference_test(fluid/periodic_channel_3d_np2 PRM scenes/fluid_periodic_channel_3d.prm RANKS 2
   CHECKS "${_periodic_exact},|flow_rate_ymin|<=1e-12")
+# Turbulence, `Model = mixing-length`: the steady open channel against the ODE of its shear
+# stress (tests/scripts/mixing_length_channel.py: flow rate 0.0108696328 m^2/s). Measured at
+# 2 x 64 cells -0.74 % (the discrete value is checked to 1e-6 too, on 1 and 2 ranks), at
+# 2 x 128 cells -0.195 %; in time (BDF2, nu_t lagged a step) the steady value to 1.4e-6.
+set(_mixing_length "flow_rate_xmax=0.0108696328:0.009,flow_rate_xmax=0.0107897099:1e-6,force_x=0.009:1e-7")
+vofdem_reference_test(turbulence/mixing_length PRM scenes/turbulence_mixing_length.prm
+  CHECKS "${_mixing_length}")
+vofdem_reference_test(turbulence/mixing_length_np2 PRM scenes/turbulence_mixing_length.prm RANKS 2
+  CHECKS "${_mixing_length}")
+vofdem_reference_test(turbulence/mixing_length_fine PRM scenes/turbulence_mixing_length_fine.prm
+  CHECKS "flow_rate_xmax=0.0108696328:0.0025")
+vofdem_reference_test(turbulence/mixing_length_transient PRM scenes/turbulence_mixing_length_transient.prm
+  CHECKS "flow_rate_xmax=0.0107897099:1e-5,force_x=0.009:1e-5")
+# `Model = smagorinsky` in a plane Couette flow: nu_t = (C_s Delta)^2 gamma exactly, and the
+# bed's force L rho (nu + nu_t) gamma = 1.180625e-3 (laminar 1e-3).
+vofdem_reference_test(turbulence/smagorinsky_couette PRM scenes/turbulence_smagorinsky_couette.prm
+  CHECKS "force_x=1.180625e-3:1e-12,eddy_viscosity_max=1.80625e-4:1e-12")
 # The Taylor-Green vortex in a doubly periodic box (BDF2, Q2/Q1): convection and pressure
 # across the periodic faces. Observed orders of levels 4 -> 5 at t = 1: velocity 4.0, pressure
 # 2.1; the kinetic energy at t = 1 is pi^2 exp(-0.2) = 8.08055 within 5e-4 at 16 x 16 cells

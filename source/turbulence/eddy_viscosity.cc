@@ -1,0 +1,256 @@
+// Algebraic eddy-viscosity turbulence (`subsection Turbulence`): Prandtl's mixing length and
+// Smagorinsky's subgrid model. Both give mu_t = rho l^2 |S|, |S| = sqrt(2 S:S), per cell from
+// the fluid's last solution, and add it to the fluid's viscosity (mu_eff = mu_f + mu_t, seed
+// eq. 5) through a coefficient source.
+#include <deal.II/base/function_parser.h>
+#include <deal.II/base/quadrature_lib.h>
+
+#include <deal.II/distributed/tria.h>
+
+#include <deal.II/dofs/dof_handler.h>
+
+#include <deal.II/fe/fe.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping.h>
+
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <deal.II/numerics/data_out.h>
+
+#include <vofdem/core/function.h>
+#include <vofdem/core/input_error.h>
+#include <vofdem/core/parameters.h>
+#include <vofdem/core/physics_registry.h>
+#include <vofdem/core/section_timer.h>
+#include <vofdem/core/statistics.h>
+#include <vofdem/core/time_state.h>
+#include <vofdem/fluid/fluid_solver.h>
+
+#include <cmath>
+#include <memory>
+
+namespace vofdem
+{
+  using namespace dealii;
+
+  /**
+   * `Model = mixing-length`: l = `Mixing length`, a function of x and t (m) that the scene
+   * gives from its walls (Prandtl: l = kappa y near a wall; over a rough bed
+   * l = kappa (y + k_s / 30); an open channel of depth h: l = kappa y sqrt(1 - y / h), with
+   * which the mean velocity is the log law over the whole depth). `Model = smagorinsky`:
+   * l = C_s Delta, Delta = the cell's volume^(1/dim) (no wall damping yet). nu_t = l^2 |S| is
+   * taken per cell, |S| averaged over the cell's Gauss points, from the solution of the last
+   * step (lagged: the fluid's Newton iteration sees a fixed viscosity, and in `Method = steady`
+   * the cycles iterate it to the steady state).
+   */
+  template <int dim>
+  class EddyViscosity : public Physics<dim>
+  {
+  public:
+    static constexpr bool has_steady_state = true;
+
+    static void
+    declare_parameters(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Turbulence");
+      prm.declare_entry("Model",
+                        "none",
+                        Patterns::Selection("none|mixing-length|smagorinsky"),
+                        "`none`: mu_t = 0 (no work, no fields). `mixing-length`: Prandtl's "
+                        "mu_t = rho l^2 |S| with l = `Mixing length`. `smagorinsky`: the "
+                        "same with l = `Smagorinsky constant` times the cell size. |S| = "
+                        "sqrt(2 S:S) per cell from the last step's velocity; mu_eff = mu + "
+                        "mu_t enters the fluid's viscous term (needs `Viscous term = stress`).");
+      prm.declare_entry("Smagorinsky constant",
+                        "0.17",
+                        Patterns::Double(0.),
+                        "C_s of `Model = smagorinsky` (> 0; 0.1-0.2 is usual).");
+      prm.enter_subsection("Mixing length");
+      declare_function(prm,
+                       "0",
+                       "The mixing length l(x, t) (m) of `Model = mixing-length`; negative "
+                       "values count as 0 (inside a bed, above a lid).");
+      prm.leave_subsection();
+      prm.leave_subsection();
+    }
+
+    static bool
+    enabled(ParameterHandler &prm)
+    {
+      prm.enter_subsection("Turbulence");
+      const bool on = prm.get("Model") != "none";
+      prm.leave_subsection();
+      return on;
+    }
+
+    EddyViscosity(const SimulationContext<dim> &context)
+        : context(context)
+    {}
+
+    void
+    parse_parameters(ParameterHandler &prm)
+    {
+      const std::string where = "subsection Turbulence";
+      prm.enter_subsection("Turbulence");
+      smagorinsky = prm.get("Model") == "smagorinsky";
+      c_s         = prm.get_double("Smagorinsky constant");
+      check_input(!smagorinsky || c_s > 0,
+                  "`Smagorinsky constant` in `" + where + "` must be > 0 (0.1-0.2 is usual).");
+      prm.enter_subsection("Mixing length");
+      length = parse_function<dim>(prm, 1, where + " / subsection Mixing length");
+      prm.leave_subsection();
+      prm.leave_subsection();
+    }
+
+    std::string
+    name() const override
+    {
+      return "turbulence";
+    }
+
+    std::vector<Stage>
+    stages() const override
+    {
+      return {Stage::turbulence};
+    }
+
+    void
+    connect() override
+    {
+      fluid = context.template find<FluidSolver<dim>>();
+      check_input(fluid != nullptr,
+                  "`Model` in `subsection Turbulence` needs the fluid: set `Enabled = true` in "
+                  "`subsection Fluid` (or `Model = none`).");
+      check_input(fluid->constants().stress_form,
+                  "`Model` in `subsection Turbulence` makes the viscosity vary, which `Viscous "
+                  "term = laplacian` of `subsection Fluid` cannot take: use `Viscous term = "
+                  "stress`.");
+      fluid->add_coefficient_source(std::make_shared<Source>(nu_t));
+    }
+
+    void
+    setup_dofs() override
+    {
+      nu_t.assign(context.triangulation.n_active_cells(), 0.);
+    }
+
+    void
+    advance(const Stage) override
+    {
+      update();
+    }
+
+    void
+    finish_mesh_change() override
+    {
+      setup_dofs();
+      relax_from_last = false;
+      update();
+    }
+
+    void
+    deserialize() override
+    {
+      setup_dofs();
+    }
+
+    void
+    add_statistics(Statistics &statistics) override
+    {
+      double largest = 0;
+      for (const auto &cell : context.triangulation.active_cell_iterators())
+        if (cell->is_locally_owned())
+          largest = std::max(largest, nu_t[cell->active_cell_index()]);
+      statistics.add("eddy_viscosity_max",
+                     Utilities::MPI::max(largest, context.mpi_communicator));
+    }
+
+    void
+    add_data_vectors(DataOut<dim, dim> &data_out) const override
+    {
+      output.reinit(nu_t.size());
+      for (unsigned int k = 0; k < nu_t.size(); ++k)
+        output[k] = nu_t[k];
+      data_out.add_data_vector(output, "eddy_viscosity", DataOut<dim, dim>::type_cell_data);
+    }
+
+  private:
+    /** mu_t = rho nu_t of the cell added to the viscosity at the cell's points (after the
+        mixture's density, which the phase fraction's source sets before). */
+    class Source : public CoefficientSource<dim>
+    {
+    public:
+      Source(const std::vector<double> &nu_t)
+          : nu_t(nu_t)
+      {}
+
+      void
+      fill(const unsigned int               active_cell_index,
+           const std::vector<Point<dim>>   &points,
+           FluidCoefficients<dim>          &coefficients) const override
+      {
+        const double nu = nu_t[active_cell_index];
+        for (unsigned int q = 0; q < points.size(); ++q)
+          coefficients.viscosity[q] += coefficients.density[q] * nu;
+      }
+
+    private:
+      const std::vector<double> &nu_t;
+    };
+
+    void
+    update()
+    {
+      SectionTimer::Scope scope(context.timer, "turbulence");
+      const DoFHandler<dim, dim>       &dofs = fluid->get_dof_handler();
+      const auto                       &u    = fluid->get_solution();
+      const FiniteElement<dim, dim>    &fe   = dofs.get_fe();
+      const QGauss<dim>                 quadrature(fe.degree + 1);
+      FEValues<dim>                     values(context.mapping,
+                               fe,
+                               quadrature,
+                               update_gradients | update_JxW_values);
+      const FEValuesExtractors::Vector  velocity(0);
+      std::vector<Tensor<2, dim>>       grad(quadrature.size());
+      length->set_time(context.time.time);
+      // Steady cycles: nu_t = l^2 tau / nu_t alternates about the fixed point (the
+      // linearised map has the eigenvalue -1 where nu_t dominates nu); the mean of the new
+      // and the last value takes that mode out. (Not on the first cycle, nor after a mesh
+      // change, which starts anew.)
+      const bool relax = context.time.steady && relax_from_last;
+      nu_t.resize(context.triangulation.n_active_cells(), 0.);
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            values.reinit(cell);
+            values[velocity].get_function_gradients(u, grad);
+            double rate = 0, volume = 0;
+            for (unsigned int q = 0; q < quadrature.size(); ++q)
+              {
+                const Tensor<2, dim> S = 0.5 * (grad[q] + transpose(grad[q]));
+                rate += std::sqrt(2 * scalar_product(S, S)) * values.JxW(q);
+                volume += values.JxW(q);
+              }
+            rate /= volume;
+            const double l = smagorinsky ? c_s * std::pow(volume, 1. / dim) :
+                                           std::max(0., length->value(cell->center()));
+            double &nu = nu_t[cell->active_cell_index()];
+            nu         = relax ? 0.5 * (nu + l * l * rate) : l * l * rate;
+          }
+      relax_from_last = true;
+    }
+
+    SimulationContext<dim>                context;
+    FluidSolver<dim>                     *fluid = nullptr;
+    bool                                  smagorinsky = false;
+    double                                c_s         = 0.17;
+    std::unique_ptr<FunctionParser<dim>>  length;
+    /** nu_t (m^2/s) per active cell (owned cells; 0 elsewhere). */
+    std::vector<double>                   nu_t;
+    mutable Vector<float>                 output;
+    /** Does nu_t hold the last cycle's values on this mesh (steady relaxation)? */
+    bool relax_from_last = false;
+  };
+} // namespace vofdem
+
+VOFDEM_REGISTER_PHYSICS(vofdem::EddyViscosity, "turbulence", 45)
