@@ -46,3 +46,14 @@ vofdem_restart_test(postprocess/intervals_restart PRM postprocess/intervals.prm 
 vofdem_error_test(postprocess/bed_profile_without_particles
   PRM postprocess/bed_profile_without_particles.prm
   MESSAGE "The `bed profile` postprocessor in `List` of `subsection Postprocess` needs grains")
+# `grain motion`: 8 surface grains (the top row of a lattice), 4 of which rise at 1 m/s
+# (prescribed motion): moving_fraction 0 until they have moved one diameter (0.1 s), then 0.5;
+# their mean displacement 0.15 at 0.3 s. On 1 and 2 ranks, and through a restart (the
+# reference positions are particle properties).
+set(_grain_motion "moving_fraction@0:0.09<=0,moving_fraction=0.5:0,surface_grains=8:0,surface_displacement=0.15:1e-12,particles=32:0")
+vofdem_reference_test(postprocess/grain_motion PRM scenes/postprocess_grain_motion.prm
+  CHECKS "${_grain_motion}")
+vofdem_reference_test(postprocess/grain_motion_np2 PRM scenes/postprocess_grain_motion.prm RANKS 2
+  CHECKS "${_grain_motion}")
+vofdem_restart_test(postprocess/grain_motion_restart PRM scenes/postprocess_grain_motion.prm
+  RANKS 1 SPLIT_STEP 15)

@@ -168,6 +168,15 @@ vofdem_reference_test(turbulence/mixing_length_fine PRM scenes/turbulence_mixing
   CHECKS "flow_rate_xmax=0.0108696328:0.0025")
 vofdem_reference_test(turbulence/mixing_length_transient PRM scenes/turbulence_mixing_length_transient.prm
   CHECKS "flow_rate_xmax=0.0107897099:1e-5,force_x=0.009:1e-5")
+# The `bed shear stress` postprocessor without grains (the floor is the bed): its momentum
+# balance f h - rho dq/dt against the wall's own stress (forces on ymin, per 0.01 m). Steady:
+# both 0.9 Pa. In time, as the flow slows from the log law: the first step's 0.954026 Pa is the
+# wall's to 1e-14 (BDF1 and the backward difference of q agree), later steps differ by the
+# BDF2 weights (1.1 % at t = 1 s, 0.07 % at 2.5 s), and both reach 0.9 Pa.
+vofdem_reference_test(turbulence/bed_shear_stress PRM scenes/turbulence_bed_shear_stress.prm
+  CHECKS "bed_shear_stress=0.9:1e-9,force_x=0.009:1e-7,bed_level=0:0,shields_number=0:0")
+vofdem_reference_test(turbulence/bed_shear_stress_transient PRM scenes/turbulence_bed_shear_stress_transient.prm
+  CHECKS "max(bed_shear_stress)=0.954026156101:1e-9,max(force_x)=0.00954026156101:1e-9,bed_shear_stress=0.9:1e-5")
 # `Model = smagorinsky` in a plane Couette flow: nu_t = (C_s Delta)^2 gamma exactly, and the
 # bed's force L rho (nu + nu_t) gamma = 1.180625e-3 (laminar 1e-3).
 vofdem_reference_test(turbulence/smagorinsky_couette PRM scenes/turbulence_smagorinsky_couette.prm

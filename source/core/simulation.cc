@@ -297,6 +297,7 @@ namespace vofdem
           in_stage = p;
         }
 
+    postprocessing.prepare(context());
     for (auto *p : physics)
       p->connect();
     triangulation.signals.weight.connect(

@@ -291,13 +291,15 @@ namespace vofdem
           << "shrink to " << h_finest << " m, narrower than `Cell size factor` (" << d.cell_factor
           << ") times the largest grain (" << d.d_max << " m) in `" << where
           << "`: the unresolved coupling needs cells several grains wide. Lower `Maximum level`.";
-    check_input(h < d.cell_factor * d.d_max || h_finest >= d.cell_factor * d.d_max, limit.str());
+    // (cells of exactly the factor times the grain pass: 1e-9 of round-off in the vertices)
+    const double smallest = d.cell_factor * d.d_max * (1 - 1e-9);
+    check_input(h < smallest || h_finest >= smallest, limit.str());
     std::ostringstream message;
     message << "The smallest fluid cell (" << h << " m) is narrower than `Cell size factor` ("
             << d.cell_factor << ") times the largest grain (" << d.d_max << " m) in `" << where
             << "`: the unresolved coupling needs cells several grains wide. Coarsen the mesh or "
             << "raise `Minimum level` / lower `Maximum level` in `subsection Adaptivity`.";
-    check_input(h >= d.cell_factor * d.d_max, message.str());
+    check_input(h >= smallest, message.str());
     std::ostringstream filter;
     filter << "`Filter length` in `" << where << "` (" << d.filter_length
            << " m) exceeds the smallest cell (" << h_finest

@@ -257,6 +257,13 @@ namespace vofdem
     std::vector<double>
     flow_rates(const std::vector<dealii::types::boundary_id> &ids) override;
 
+    dealii::Tensor<1, dim>
+    body_force_at(const dealii::Point<dim> &point, const double time) const override
+    {
+      body_force.set_time(time);
+      return body_force.vector_value(point);
+    }
+
   private:
     using VectorType = dealii::TrilinosWrappers::MPI::Vector;
 

@@ -108,6 +108,16 @@ namespace vofdem
 
   template <int dim>
   void
+  Postprocessing<dim>::prepare(const SimulationContext<dim> &context)
+  {
+    for (auto &s : postprocessors)
+      s.postprocessor->prepare(context);
+  }
+
+
+
+  template <int dim>
+  void
   Postprocessing<dim>::connect(const SimulationContext<dim> &context)
   {
     for (auto &s : postprocessors)

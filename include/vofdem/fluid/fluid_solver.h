@@ -166,6 +166,12 @@ namespace vofdem
     virtual std::vector<double>
     mean_boundary_pressure(const std::vector<dealii::types::boundary_id> &ids) const = 0;
 
+    /** The `Body force` f(x, t) of `subsection Fluid` (N/m^3) at a point: the driving of a
+        periodic flow (its mean pressure gradient), without the coupling's or the surface
+        tension's forces. */
+    virtual dealii::Tensor<1, dim>
+    body_force_at(const dealii::Point<dim> &point, const double time) const = 0;
+
     /** The flow rate int alpha_f u.n through each boundary (m^3/s, per unit depth in 2D),
         with alpha_f of the prm and of the grains. */
     virtual std::vector<double>

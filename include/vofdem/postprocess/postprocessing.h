@@ -31,6 +31,10 @@ namespace vofdem
     parse_parameters(dealii::ParameterHandler &prm);
 
     /** Each postprocessor's check(). */
+    /** Postprocessor::prepare() of each, before the physics connect. */
+    void
+    prepare(const SimulationContext<dim> &context);
+
     void
     check(const SimulationContext<dim> &context) const;
 

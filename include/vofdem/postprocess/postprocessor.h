@@ -36,6 +36,11 @@ namespace vofdem
     parse_parameters(dealii::ParameterHandler &)
     {}
 
+    /** Once every physics is built, before they connect (Physics::connect()): ask them for
+        what must exist before their setup (e.g. a particle property of its own). */
+    virtual void
+    prepare(const SimulationContext<dim> &)
+    {}
     /** Check that the scene has what the postprocessor needs (InputError if not); called
         once every physics is built, before any work. */
     virtual void
