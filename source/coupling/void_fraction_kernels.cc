@@ -304,7 +304,7 @@ namespace vofdem
     filter << "`Filter length` in `" << where << "` (" << d.filter_length
            << " m) exceeds the smallest cell (" << h_finest
            << " m): the kernel must stay within the cells around a grain's cell. Lower it.";
-    check_input(d.filter_length <= h_finest, filter.str());
+    check_input(d.filter_length <= h_finest * (1 + 1e-9), filter.str());
     // The bed statistics: the lowest and highest point of the mesh along -g, and the
     // cross-section of the column (its volume over its height: a prismatic column).
     {
