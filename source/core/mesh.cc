@@ -4,13 +4,13 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/dofs/dof_tools.h>
 
-#include <deal.II/lac/affine_constraints.h>
-
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/manifold_lib.h>
 #include <deal.II/grid/tria.h>
+
+#include <deal.II/lac/affine_constraints.h>
 
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/mesh.h>
@@ -380,9 +380,9 @@ namespace vofdem
   MeshParameters::parse_parameters(ParameterHandler &prm, const unsigned int dim)
   {
     prm.enter_subsection("Mesh");
-    type               = prm.get("Type");
-    initial_refinement = prm.get_integer("Initial global refinement");
-    boundary_names     = prm.get("Boundary names");
+    type                = prm.get("Type");
+    initial_refinement  = prm.get_integer("Initial global refinement");
+    boundary_names      = prm.get("Boundary names");
     periodic_boundaries = prm.get("Periodic boundaries");
     prm.enter_subsection("Box");
     lower                 = get_double_list(prm, "Lower corner");
@@ -508,8 +508,10 @@ namespace vofdem
         p.second = info.id(trim(pair.substr(colon + 1)), "Periodic boundaries");
         check_input(p.first != p.second && !info.is_periodic(p.first) &&
                       !info.is_periodic(p.second),
-                    where + ": each boundary may be in one pair only, paired with another "
-                            "boundary ('" + pair + "').");
+                    where +
+                      ": each boundary may be in one pair only, paired with another "
+                      "boundary ('" +
+                      pair + "').");
         info.periodic.push_back(p);
       }
     return info;
@@ -582,7 +584,7 @@ namespace vofdem
         const std::string names = "'" + info.names.at(pair.first) + ":" +
                                   info.names.at(pair.second) + "' of `Periodic boundaries` " +
                                   "in `subsection Mesh`";
-        unsigned int n_first = 0, n_second = 0;
+        unsigned int   n_first = 0, n_second = 0;
         Tensor<1, dim> offset;
         for (const auto &cell : tria.cell_iterators_on_level(0))
           for (const auto f : cell->face_indices())
@@ -597,7 +599,7 @@ namespace vofdem
         for (unsigned int d = 1; d < dim; ++d)
           if (std::abs(offset[d]) > std::abs(offset[axis]))
             axis = d;
-        pair.direction    = axis;
+        pair.direction     = axis;
         const auto before  = faces.size();
         bool       matched = n_first > 0 && n_first == n_second;
         if (matched)
@@ -610,9 +612,12 @@ namespace vofdem
               matched = false; // (deal.II found faces without a partner)
             }
         check_input(matched && faces.size() - before == n_first,
-                    "The boundaries " + names + " do not match face by face by a translation "
-                    "along axis " + std::to_string(axis) + ": they must have the same faces, "
-                    "shifted.");
+                    "The boundaries " + names +
+                      " do not match face by face by a translation "
+                      "along axis " +
+                      std::to_string(axis) +
+                      ": they must have the same faces, "
+                      "shifted.");
       }
     if (!faces.empty())
       tria.add_periodicity(faces);
@@ -622,13 +627,16 @@ namespace vofdem
 
   template <int dim>
   void
-  add_periodicity_constraints(const DoFHandler<dim, dim>  &dof_handler,
-                              const BoundaryInfo          &info,
-                              AffineConstraints<double>   &constraints)
+  add_periodicity_constraints(const DoFHandler<dim, dim> &dof_handler,
+                              const BoundaryInfo         &info,
+                              AffineConstraints<double>  &constraints)
   {
     for (const auto &pair : info.periodic)
-      DoFTools::make_periodicity_constraints(
-        dof_handler, pair.first, pair.second, pair.direction, constraints);
+      DoFTools::make_periodicity_constraints(dof_handler,
+                                             pair.first,
+                                             pair.second,
+                                             pair.direction,
+                                             constraints);
   }
 
   template void

@@ -117,13 +117,13 @@ namespace vofdem
   OutputParameters::parse_parameters(ParameterHandler &prm)
   {
     prm.enter_subsection("Output");
-    directory       = prm.get("Directory");
-    overwrite       = prm.get_bool("Overwrite");
-    format          = prm.get("Format");
-    frequency       = prm.get_integer("Frequency");
+    directory           = prm.get("Directory");
+    overwrite           = prm.get_bool("Overwrite");
+    format              = prm.get("Format");
+    frequency           = prm.get_integer("Frequency");
     statistics_interval = prm.get_integer("Statistics interval");
-    write_fields    = prm.get_bool("Write fields") && format != "none";
-    write_particles = prm.get_bool("Write particles");
+    write_fields        = prm.get_bool("Write fields") && format != "none";
+    write_particles     = prm.get_bool("Write particles");
     prm.leave_subsection();
     check_input(!directory.empty(),
                 "`set Directory` in `subsection Output` is empty; give a folder "

@@ -788,7 +788,7 @@ namespace vofdem
         for (const auto *p : physics)
           if (finisher == nullptr && p->finished())
             finisher = p;
-        finished_early = finisher != nullptr;
+        finished_early      = finisher != nullptr;
         const bool by_steps = checkpoint.frequency > 0 && time.step % checkpoint.frequency == 0;
         const bool by_wall  = checkpoint.wall_minutes > 0 &&
                              Utilities::MPI::max(wall_time() - last_checkpoint_wall,

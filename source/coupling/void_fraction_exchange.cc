@@ -37,37 +37,54 @@ namespace vofdem
           d.cell_of_active[active_cell_index].first,
           d.cell_of_active[active_cell_index].second,
           &d.dof_handler);
-        std::vector<Point<dim>> unit(points.size());
-        for (unsigned int q = 0; q < points.size(); ++q)
-          unit[q] = context.mapping.transform_real_to_unit_cell(cell, points[q]);
-        const Quadrature<dim> quadrature(unit);
-        FEValues<dim>         fe_values(context.mapping,
-                                d.fe,
-                                quadrature,
-                                update_values | update_gradients);
-        fe_values.reinit(cell);
-        std::vector<double>         alpha(points.size()), alpha_old(points.size());
-        std::vector<Tensor<1, dim>> grad(points.size());
+        // The fluid asks at the points of a fixed quadrature (its assembly's, its
+        // statistics', its support points) mapped into each cell: the FEValues of the last
+        // unit points are reused while they map onto the points asked for (checked), and
+        // made anew (Newton inversion of the mapping) only when the quadrature changes.
+        const unsigned int n     = points.size();
+        bool               reuse = values && values->n_quadrature_points == n;
+        if (reuse)
+          {
+            values->reinit(cell);
+            const double tolerance = 1e-10 * cell->diameter();
+            for (unsigned int q = 0; q < n && reuse; ++q)
+              reuse = values->quadrature_point(q).distance(points[q]) <= tolerance;
+          }
+        if (!reuse)
+          {
+            std::vector<Point<dim>> unit(n);
+            for (unsigned int q = 0; q < n; ++q)
+              unit[q] = context.mapping.transform_real_to_unit_cell(cell, points[q]);
+            values = std::make_unique<FEValues<dim>>(context.mapping,
+                                                     d.fe,
+                                                     Quadrature<dim>(unit),
+                                                     update_values | update_gradients |
+                                                       update_quadrature_points);
+            values->reinit(cell);
+          }
+        FEValues<dim> &fe_values = *values;
+        alpha.resize(n);
+        alpha_old.resize(n);
+        grad.resize(n);
         fe_values.get_function_values(d.fluid_fraction, alpha);
         fe_values.get_function_gradients(d.fluid_fraction, grad);
         const bool rate = d.time_of_old >= 0 && d.time_of_new > d.time_of_old;
         if (rate)
           fe_values.get_function_values(d.fluid_fraction_old, alpha_old);
-        std::vector<double>                  k(points.size());
-        std::array<std::vector<double>, dim> ku, kf;
+        k.resize(n);
         if (d.two_way)
           {
             fe_values.get_function_values(d.exchange, k);
             for (unsigned int c = 0; c < dim; ++c)
               {
-                ku[c].resize(points.size());
+                ku[c].resize(n);
                 fe_values.get_function_values(d.exchange_velocity[c], ku[c]);
               }
           }
         if (d.reaction)
           for (unsigned int c = 0; c < dim; ++c)
             {
-              kf[c].resize(points.size());
+              kf[c].resize(n);
               fe_values.get_function_values(d.exchange_force[c], kf[c]);
             }
         for (unsigned int q = 0; q < points.size(); ++q)
@@ -97,6 +114,12 @@ namespace vofdem
     private:
       const SimulationContext<dim> context;
       const DataType              &data;
+      // (the fluid's assembly is serial: one cache, reused from cell to cell, no
+      // allocation once the sizes are set)
+      mutable std::unique_ptr<FEValues<dim>>       values;
+      mutable std::vector<double>                  alpha, alpha_old, k;
+      mutable std::vector<Tensor<1, dim>>          grad;
+      mutable std::array<std::vector<double>, dim> ku, kf;
     };
   } // namespace
 

@@ -11,9 +11,9 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping.h>
 
-#include <vofdem/core/mesh.h>
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/lumped_projection.h>
+#include <vofdem/core/mesh.h>
 #include <vofdem/core/section_timer.h>
 #include <vofdem/dem/dem_solver.h>
 #include <vofdem/fluid/fluid_solver.h>

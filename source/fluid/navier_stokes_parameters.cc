@@ -192,7 +192,8 @@ namespace vofdem
       "`outflow` do-nothing (zero traction, p* = 0 on average, "
       "hydrostatic when rho = rho_ref); `pressure` traction -p* n with p* = "
       "`Fluid pressure`; `periodic` the fluid leaves through it into its partner of "
-      "`Periodic boundaries` in `subsection Mesh` (`unset` there means the same). Must be set on every other "
+      "`Periodic boundaries` in `subsection Mesh` (`unset` there means the same). Must be set on "
+      "every other "
       "boundary when `subsection Fluid` is enabled.");
     prm.declare_entry("Fluid pressure",
                       "0",
@@ -319,14 +320,16 @@ namespace vofdem
       {
         const std::string here = "subsection Boundary conditions / subsection " + boundary_name;
         prm.enter_subsection(boundary_name);
-        std::string type = prm.get("Fluid");
+        std::string type     = prm.get("Fluid");
         const bool  periodic = context.boundaries.is_periodic(id);
         check_input(periodic == (type == "periodic" || (periodic && type == "unset")),
                     periodic ? "Boundary '" + boundary_name +
                                  "' is periodic (`Periodic boundaries` in `subsection Mesh`): "
-                                 "remove `Fluid = " + type + "` from `" + here + "`." :
-                               "`Fluid = periodic` in `" + here + "` needs the boundary in "
-                               "a pair of `Periodic boundaries` in `subsection Mesh`.");
+                                 "remove `Fluid = " +
+                                 type + "` from `" + here + "`." :
+                               "`Fluid = periodic` in `" + here +
+                                 "` needs the boundary in "
+                                 "a pair of `Periodic boundaries` in `subsection Mesh`.");
         if (periodic)
           {
             boundary_types[id] = FluidBoundary::periodic;

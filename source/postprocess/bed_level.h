@@ -27,10 +27,10 @@ namespace vofdem
    */
   template <int dim>
   BedLevel
-  bed_level(const ParticleSystem<dim>     &particles,
-            const dealii::Tensor<1, dim>  &up,
-            const double                   floor,
-            const MPI_Comm                 comm)
+  bed_level(const ParticleSystem<dim>    &particles,
+            const dealii::Tensor<1, dim> &up,
+            const double                  floor,
+            const MPI_Comm                comm)
   {
     const unsigned int    slot = particles.diameter_slot();
     std::vector<ExactSum> sums(2);

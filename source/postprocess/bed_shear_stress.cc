@@ -19,7 +19,6 @@
 #include <vofdem/postprocess/postprocessor.h>
 
 #include "bed_level.h"
-
 #include <cmath>
 #include <limits>
 
@@ -88,8 +87,7 @@ namespace vofdem
                   "The `bed shear stress` postprocessor needs `Flow boundary` in `" + where +
                     "` (a boundary of a periodic pair across the flow).");
       check_input(parse_number(lid_s, lid),
-                  "`Lid height` in `" + where + "` must be a height in m (it is '" + lid_s +
-                    "').");
+                  "`Lid height` in `" + where + "` must be a height in m (it is '" + lid_s + "').");
       bottom_given = bot_s != "auto";
       check_input(!bottom_given || parse_number(bot_s, bottom),
                   "`Bed bottom` in `" + where + "` must be `auto` or a height in m (it is '" +
@@ -139,7 +137,7 @@ namespace vofdem
       bed.level = floor_height();
       if (particles != nullptr)
         bed = bed_level(*particles, up, floor_height(), context.mpi_communicator);
-      const double   z_b = bed.level, d = bed.mean_diameter;
+      const double z_b = bed.level, d = bed.mean_diameter;
 
       const double q = fluid->flow_rates({id})[0] / width;
       const double t = context.time.time;
@@ -153,11 +151,11 @@ namespace vofdem
       const double rho_p = particles != nullptr ? particles->particle_density() : 0.;
       values             = {z_b,
                             tau,
-                            d > 0 && g > 0 ? tau / ((rho_p - c.density) * g * d) : 0.,
+                d > 0 && g > 0 ? tau / ((rho_p - c.density) * g * d) : 0.,
                             std::sqrt(std::abs(tau) / c.density),
                             q};
-      last_q    = q;
-      last_time = t;
+      last_q             = q;
+      last_time          = t;
     }
 
     void
@@ -212,7 +210,7 @@ namespace vofdem
     void
     measure_mesh(const SimulationContext<dim> &context, const Tensor<1, dim> &up)
     {
-      double low = std::numeric_limits<double>::max(), high = -low;
+      double              low = std::numeric_limits<double>::max(), high = -low;
       std::vector<double> lo(dim, low), hi(dim, -low);
       ExactSum            area;
       for (const auto &cell : context.triangulation.active_cell_iterators())
@@ -243,20 +241,20 @@ namespace vofdem
       width = sums[0].value() / (high - lowest);
     }
 
-    std::string          boundary_name;
-    types::boundary_id   id        = 0;
-    unsigned int         axis      = 0;
-    double               lid       = 0;
-    bool                 bottom_given = false;
-    double               bottom    = 0;
-    double               lowest    = 0;
-    double               width     = 0;
+    std::string           boundary_name;
+    types::boundary_id    id           = 0;
+    unsigned int          axis         = 0;
+    double                lid          = 0;
+    bool                  bottom_given = false;
+    double                bottom       = 0;
+    double                lowest       = 0;
+    double                width        = 0;
     std::array<double, 3> centre{{0, 0, 0}};
-    FluidSolver<dim>    *fluid     = nullptr;
-    ParticleSystem<dim> *particles = nullptr;
-    std::vector<double>  values    = std::vector<double>(5, 0.);
-    double               last_q    = 0;
-    double               last_time = -1;
+    FluidSolver<dim>     *fluid     = nullptr;
+    ParticleSystem<dim>  *particles = nullptr;
+    std::vector<double>   values    = std::vector<double>(5, 0.);
+    double                last_q    = 0;
+    double                last_time = -1;
   };
 } // namespace vofdem
 

@@ -76,9 +76,9 @@ namespace vofdem
     parse_parameters(ParameterHandler &prm) override
     {
       prm.enter_subsection("Grain motion");
-      reference_time = prm.get_double("Reference time");
-      moved          = prm.get_double("Moved distance");
-      layer          = prm.get_double("Surface layer");
+      reference_time                = prm.get_double("Reference time");
+      moved                         = prm.get_double("Moved distance");
+      layer                         = prm.get_double("Surface layer");
       const std::string bottom_text = prm.get("Bed bottom");
       const std::string region_text = prm.get("Region");
       prm.leave_subsection();
@@ -90,8 +90,10 @@ namespace vofdem
                     bottom_text + "').");
       const auto corners = split_and_trim(region_text, ':');
       check_input(corners.empty() || corners.size() == 2,
-                  "`Region` in `" + where + "` needs two corners 'x1, y1, z1 : x2, y2, z2' (it "
-                  "is '" + region_text + "').");
+                  "`Region` in `" + where +
+                    "` needs two corners 'x1, y1, z1 : x2, y2, z2' (it "
+                    "is '" +
+                    region_text + "').");
       for (unsigned int c = 0; c < corners.size(); ++c)
         {
           const auto numbers = split_and_trim(corners[c], ',');
@@ -168,9 +170,8 @@ namespace vofdem
               // The reference, and whether the grain is at the surface then: flag 2, else 1.
               for (unsigned int k = 0; k < dim; ++k)
                 props[reference + k] = x[k];
-              const bool surface =
-                up * x >= bed.level - layer * bed.mean_diameter && in_region(x);
-              props[has_ref] = surface ? 2 : 1;
+              const bool surface = up * x >= bed.level - layer * bed.mean_diameter && in_region(x);
+              props[has_ref]     = surface ? 2 : 1;
             }
           if (props[has_ref] != 2)
             continue;
@@ -231,7 +232,7 @@ namespace vofdem
     double               bottom         = 0;
     bool                 has_region     = false;
     Point<dim>           low, high;
-    Tensor<1, dim>       up = unit_vector();
+    Tensor<1, dim>       up        = unit_vector();
     ParticleSystem<dim> *particles = nullptr;
     unsigned int         reference = 0, has_ref = 0;
     std::vector<double>  values = std::vector<double>(3, 0.);

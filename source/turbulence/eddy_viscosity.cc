@@ -161,8 +161,7 @@ namespace vofdem
       for (const auto &cell : context.triangulation.active_cell_iterators())
         if (cell->is_locally_owned())
           largest = std::max(largest, nu_t[cell->active_cell_index()]);
-      statistics.add("eddy_viscosity_max",
-                     Utilities::MPI::max(largest, context.mpi_communicator));
+      statistics.add("eddy_viscosity_max", Utilities::MPI::max(largest, context.mpi_communicator));
     }
 
     void
@@ -185,9 +184,9 @@ namespace vofdem
       {}
 
       void
-      fill(const unsigned int               active_cell_index,
-           const std::vector<Point<dim>>   &points,
-           FluidCoefficients<dim>          &coefficients) const override
+      fill(const unsigned int             active_cell_index,
+           const std::vector<Point<dim>> &points,
+           FluidCoefficients<dim>        &coefficients) const override
       {
         const double nu = nu_t[active_cell_index];
         for (unsigned int q = 0; q < points.size(); ++q)
@@ -201,17 +200,14 @@ namespace vofdem
     void
     update()
     {
-      SectionTimer::Scope scope(context.timer, "turbulence");
-      const DoFHandler<dim, dim>       &dofs = fluid->get_dof_handler();
-      const auto                       &u    = fluid->get_solution();
-      const FiniteElement<dim, dim>    &fe   = dofs.get_fe();
-      const QGauss<dim>                 quadrature(fe.degree + 1);
-      FEValues<dim>                     values(context.mapping,
-                               fe,
-                               quadrature,
-                               update_gradients | update_JxW_values);
-      const FEValuesExtractors::Vector  velocity(0);
-      std::vector<Tensor<2, dim>>       grad(quadrature.size());
+      SectionTimer::Scope            scope(context.timer, "turbulence");
+      const DoFHandler<dim, dim>    &dofs = fluid->get_dof_handler();
+      const auto                    &u    = fluid->get_solution();
+      const FiniteElement<dim, dim> &fe   = dofs.get_fe();
+      const QGauss<dim>              quadrature(fe.degree + 1);
+      FEValues<dim> values(context.mapping, fe, quadrature, update_gradients | update_JxW_values);
+      const FEValuesExtractors::Vector velocity(0);
+      std::vector<Tensor<2, dim>>      grad(quadrature.size());
       length->set_time(context.time.time);
       // Steady cycles: nu_t = l^2 tau / nu_t alternates about the fixed point (the
       // linearised map has the eigenvalue -1 where nu_t dominates nu); the mean of the new
@@ -232,22 +228,22 @@ namespace vofdem
                 volume += values.JxW(q);
               }
             rate /= volume;
-            const double l = smagorinsky ? c_s * std::pow(volume, 1. / dim) :
-                                           std::max(0., length->value(cell->center()));
-            double &nu = nu_t[cell->active_cell_index()];
-            nu         = relax ? 0.5 * (nu + l * l * rate) : l * l * rate;
+            const double l  = smagorinsky ? c_s * std::pow(volume, 1. / dim) :
+                                            std::max(0., length->value(cell->center()));
+            double      &nu = nu_t[cell->active_cell_index()];
+            nu              = relax ? 0.5 * (nu + l * l * rate) : l * l * rate;
           }
       relax_from_last = true;
     }
 
-    SimulationContext<dim>                context;
-    FluidSolver<dim>                     *fluid = nullptr;
-    bool                                  smagorinsky = false;
-    double                                c_s         = 0.17;
-    std::unique_ptr<FunctionParser<dim>>  length;
+    SimulationContext<dim>               context;
+    FluidSolver<dim>                    *fluid       = nullptr;
+    bool                                 smagorinsky = false;
+    double                               c_s         = 0.17;
+    std::unique_ptr<FunctionParser<dim>> length;
     /** nu_t (m^2/s) per active cell (owned cells; 0 elsewhere). */
-    std::vector<double>                   nu_t;
-    mutable Vector<float>                 output;
+    std::vector<double>   nu_t;
+    mutable Vector<float> output;
     /** Does nu_t hold the last cycle's values on this mesh (steady relaxation)? */
     bool relax_from_last = false;
   };

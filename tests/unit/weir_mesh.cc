@@ -25,7 +25,7 @@ test(const unsigned int n_levels)
 {
   const MPI_Comm         comm = MPI_COMM_WORLD;
   vofdem::MeshParameters p;
-  p.type                          = "weir";
+  p.type                    = "weir";
   vofdem::BoundaryInfo info = p.boundary_info(dim);
 
   parallel::distributed::Triangulation<dim> tria(comm);

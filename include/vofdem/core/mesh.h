@@ -125,7 +125,7 @@ namespace vofdem
    */
   template <int dim>
   void
-  add_periodicity_constraints(const dealii::DoFHandler<dim, dim>   &dof_handler,
-                              const BoundaryInfo                   &info,
-                              dealii::AffineConstraints<double>    &constraints);
+  add_periodicity_constraints(const dealii::DoFHandler<dim, dim> &dof_handler,
+                              const BoundaryInfo                 &info,
+                              dealii::AffineConstraints<double>  &constraints);
 } // namespace vofdem

@@ -34,14 +34,14 @@ namespace vofdem
   /** `subsection Output`. */
   struct OutputParameters
   {
-    std::string  directory       = "output";
-    bool         overwrite       = false;
-    std::string  format          = "vtu";
-    unsigned int frequency       = 1;
+    std::string  directory = "output";
+    bool         overwrite = false;
+    std::string  format    = "vtu";
+    unsigned int frequency = 1;
     /** A statistics.csv row every this many steps (and at the start, the end, checkpoints). */
     unsigned int statistics_interval = 1;
-    bool         write_fields    = true;
-    bool         write_particles = true;
+    bool         write_fields        = true;
+    bool         write_particles     = true;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);
