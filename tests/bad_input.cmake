@@ -102,3 +102,6 @@ vofdem_error_test(bad_input/periodic_pair_twice PRM bad_input/periodic_pair_twic
 vofdem_error_test(bad_input/turbulence_without_fluid PRM bad_input/turbulence_without_fluid.prm MESSAGE "`Model` in `subsection Turbulence` needs the fluid")
 vofdem_error_test(bad_input/turbulence_laplacian PRM bad_input/turbulence_laplacian.prm MESSAGE "`Viscous term = laplacian`" "use `Viscous term = stress`")
 vofdem_error_test(bad_input/turbulence_smagorinsky_zero PRM bad_input/turbulence_smagorinsky_zero.prm MESSAGE "`Smagorinsky constant` in `subsection Turbulence` must be > 0")
+vofdem_error_test(bad_input/dem_periodic_np2 PRM bad_input/dem_periodic_np2.prm RANKS 2 MESSAGE "`Particles = periodic`" "runs on one MPI rank only")
+vofdem_error_test(bad_input/particles_periodic_without_pair PRM bad_input/particles_periodic_without_pair.prm MESSAGE "`Particles = periodic` in `subsection Boundary conditions / subsection zmax` needs the boundary in a pair")
+vofdem_error_test(bad_input/particles_outflow_on_periodic PRM bad_input/particles_outflow_on_periodic.prm MESSAGE "`Particles = outflow` in `subsection Boundary conditions / subsection xmin` cannot be")

@@ -106,6 +106,14 @@ vofdem_scene_test(scenes/statistics_interval_np2 PRM scenes/dem-settle-5k-interv
   OUTPUT scenes/dem-settle-5k.output IGNORE "wall_time,cells,dofs")
 vofdem_restart_test(scenes/statistics_interval_restart PRM scenes/dem-settle-5k-interval-restart.prm
   RANKS 1 SPLIT_STEP 150)
+# Grains through a periodic boundary (`Particles = periodic`, one rank): a pair colliding
+# across it and the same pair colliding inside (half a period along) end with the same
+# kinetic energy (e^2 of the pair's, 5e-15 apart) and centroid; a third grain crosses it
+# (centroid 16 mm / 3); the restart keeps it bit for bit.
+set(_dem_periodic "particles=3:0,particles_reinserted=0:0,particle_kinetic_energy=7.37793950948057e-06:1e-12,particle_centroid_x=0.00533333333333333:1e-12,contacts=0:0")
+vofdem_reference_test(dem/periodic PRM scenes/dem_periodic.prm CHECKS "${_dem_periodic}")
+vofdem_reference_test(dem/periodic_middle PRM scenes/dem_periodic_middle.prm CHECKS "${_dem_periodic}")
+vofdem_restart_test(dem/periodic_restart PRM scenes/dem_periodic_restart.prm RANKS 1 SPLIT_STEP 500)
 vofdem_reference_test(dem/weir_rebound PRM scenes/dem_weir_rebound.prm
   CHECKS "mean_particle_velocity_x=0.8660254:3e-3,mean_particle_velocity_z=0.5:5e-3,particle_kinetic_energy=5.235987756e-06:2e-3")
 vofdem_reference_test(dem/weir_rebound_np2 PRM scenes/dem_weir_rebound.prm RANKS 2

@@ -586,20 +586,27 @@ namespace vofdem
                                   "in `subsection Mesh`";
         unsigned int   n_first = 0, n_second = 0;
         Tensor<1, dim> offset;
+        Point<dim>     first_face, second_face;
         for (const auto &cell : tria.cell_iterators_on_level(0))
           for (const auto f : cell->face_indices())
             if (cell->face(f)->at_boundary())
               {
                 const auto id = cell->face(f)->boundary_id();
                 if (id == pair.first && n_first++ == 0)
-                  offset = cell->face(f)->center() - cell->center();
-                n_second += id == pair.second;
+                  {
+                    offset     = cell->face(f)->center() - cell->center();
+                    first_face = cell->face(f)->center();
+                  }
+                if (id == pair.second && n_second++ == 0)
+                  second_face = cell->face(f)->center();
               }
         unsigned int axis = 0;
         for (unsigned int d = 1; d < dim; ++d)
           if (std::abs(offset[d]) > std::abs(offset[axis]))
             axis = d;
         pair.direction     = axis;
+        pair.lower         = std::min(first_face[axis], second_face[axis]);
+        pair.upper         = std::max(first_face[axis], second_face[axis]);
         const auto before  = faces.size();
         bool       matched = n_first > 0 && n_first == n_second;
         if (matched)

@@ -20,15 +20,17 @@ namespace vofdem
   {
     SectionTimer::Scope scope(context.timer, "dem: forces");
     if (law == "hertz")
-      compute_forces_with<DEM::HertzMindlin>();
+      periodic_pairs ? compute_forces_with<DEM::HertzMindlin, true>() :
+                       compute_forces_with<DEM::HertzMindlin, false>();
     else
-      compute_forces_with<DEM::LinearSpringDashpot>();
+      periodic_pairs ? compute_forces_with<DEM::LinearSpringDashpot, true>() :
+                       compute_forces_with<DEM::LinearSpringDashpot, false>();
   }
 
 
 
   template <int dim>
-  template <typename Law>
+  template <typename Law, bool periodic>
   void
   DEMSolver<dim>::compute_forces_with()
   {
@@ -123,13 +125,18 @@ namespace vofdem
                 // Two sleeping grains: the contact stays as it was (history kept),
                 // and still counts.
                 const double reach = r_[i] + r_[j];
-                if ((x_[j] - x_[i]).norm_square() < reach * reach && (p.j_local || p.id_i < p.id_j))
+                Vector3      d     = x_[j] - x_[i];
+                if constexpr (periodic)
+                  d += periodic_shift[p.image];
+                if (d.norm_square() < reach * reach && (p.j_local || p.id_i < p.id_j))
                   ++n_contacts;
                 continue;
               }
-            const Vector3 d     = x_[j] - x_[i];
-            const double  reach = r_[i] + r_[j];
-            const double  d2    = d.norm_square();
+            Vector3 d = x_[j] - x_[i];
+            if constexpr (periodic)
+              d += periodic_shift[p.image]; // (j's periodic image; 0 for image 13)
+            const double reach = r_[i] + r_[j];
+            const double d2    = d.norm_square();
             if (d2 >= reach * reach)
               {
                 // Not touching (most list entries): no square root, and the

@@ -7,6 +7,8 @@
 
 #include <deal.II/particles/particle_handler.h>
 
+#include <vofdem/core/input_error.h>
+#include <vofdem/core/mesh.h>
 #include <vofdem/core/section_timer.h>
 #include <vofdem/particles/grain_geometry.h>
 #include <vofdem/particles/particle_system.h>
@@ -178,6 +180,34 @@ namespace vofdem
     if (!grains.empty())
       for (unsigned int d = 0; d < 3; ++d)
         n_bins[d] = 1 + static_cast<unsigned int>((hi[d] - lo[d]) / bin);
+    // Periodic axes (`Particles = periodic`): the bins span the period exactly, at least
+    // three of them (each at least `bin` wide), and the neighbours of the first and the last
+    // bin are across the period, with j at its image x_j -/+ the period.
+    std::array<bool, 3> periodic{{false, false, false}};
+    for (auto &shift : periodic_shift)
+      shift = Vector3();
+    for (const auto &pair : context.boundaries.periodic)
+      if (particles.boundary_conditions().at(pair.first) == ParticleBoundary::periodic)
+        {
+          const unsigned int a      = pair.direction;
+          const double       length = pair.upper - pair.lower;
+          check_input(length >= 3 * bin,
+                      "The period along axis " + std::to_string(a) + " (" + std::to_string(length) +
+                        " m) is shorter than three times the largest "
+                        "grain plus the `Skin` of `subsection DEM`: make the periodic box longer.");
+          periodic[a] = true;
+          lo[a]       = pair.lower;
+          hi[a]       = pair.upper;
+          n_bins[a]   = static_cast<unsigned int>(length / bin);
+          for (unsigned int image = 0; image < 27; ++image)
+            {
+              const int k = static_cast<int>(a == 0 ? image % 3 :
+                                             a == 1 ? (image / 3) % 3 :
+                                                      image / 9) -
+                            1;
+              periodic_shift[image][a] = k * length;
+            }
+        }
     const auto bin_of = [&](const Vector3 &p, const unsigned int d) {
       return std::min(n_bins[d] - 1, static_cast<unsigned int>((p[d] - lo[d]) / bin));
     };
@@ -202,34 +232,75 @@ namespace vofdem
       // (a block: the ghost setup below is timed on its own)
       SectionTimer::Scope scope(context.timer, "dem: lists: pair search");
       pairs.clear();
-      for (unsigned int i = 0; i < n_local; ++i)
-        {
-          const double r_i = r_[i];
-          const int    bx = bin_of(x[i], 0), by = bin_of(x[i], 1), bz = bin_of(x[i], 2);
-          for (int kz = std::max(0, bz - 1); kz <= std::min<int>(n_bins[2] - 1, bz + 1); ++kz)
-            for (int ky = std::max(0, by - 1); ky <= std::min<int>(n_bins[1] - 1, by + 1); ++ky)
-              for (int kx = std::max(0, bx - 1); kx <= std::min<int>(n_bins[0] - 1, bx + 1); ++kx)
-                {
-                  const std::size_t b = (std::size_t(kz) * n_bins[1] + ky) * n_bins[0] + kx;
-                  for (unsigned int m = start[b]; m < start[b + 1]; ++m)
-                    {
-                      const unsigned int j     = members[m];
-                      const bool         local = j < n_local;
-                      if (j == i || (local && j < i))
-                        continue;
-                      const double reach = r_i + r_[j] + skin;
-                      if ((x[j] - x[i]).norm_square() > reach * reach)
-                        continue;
-                      const auto a = id[i], c = id[j];
-                      Pair       p{i, j, a, c, local, Vector3()};
-                      const auto h = old.grains.find(pair_key(a, c));
-                      if (h != old.grains.end())
-                        p.history = a < c ? as_vector(h->second) : -as_vector(h->second);
-                      pairs.push_back(p);
-                    }
-                }
-        }
+      // The neighbour bins of a bin along each axis, with the image of their grains (-1, 0,
+      // +1 periods); across a periodic axis's ends they wrap.
+      struct Neighbour
+      {
+        unsigned int bin, image;
+      };
+      std::array<std::array<Neighbour, 3>, 3> around;
+      std::array<unsigned int, 3>             n_around;
+      const auto                              neighbours = [&](const unsigned int d, const int b) {
+        n_around[d] = 0;
+        for (int k = b - 1; k <= b + 1; ++k)
+          {
+            const int n = static_cast<int>(n_bins[d]);
+            if (k >= 0 && k < n)
+              around[d][n_around[d]++] = {static_cast<unsigned int>(k), 1};
+            else if (periodic[d])
+              around[d][n_around[d]++] = {static_cast<unsigned int>((k + n) % n), k < 0 ? 0u : 2u};
+          }
+      };
+      // The grains of bin b (image `image` of them) that may touch grain i: pairs.
+      const auto scan = [&](const unsigned int i, const std::size_t b, const unsigned int image) {
+        const double r_i = r_[i];
+        // (the image of j: x_i moved by minus the shift, once per bin)
+        const Vector3 x_i = image == 13 ? x[i] : x[i] - periodic_shift[image];
+        for (unsigned int m = start[b]; m < start[b + 1]; ++m)
+          {
+            const unsigned int j     = members[m];
+            const bool         local = j < n_local;
+            if (j == i || (local && j < i))
+              continue;
+            const double reach = r_i + r_[j] + skin;
+            if ((x[j] - x_i).norm_square() > reach * reach)
+              continue;
+            const auto a = id[i], c = id[j];
+            Pair       p{i, j, a, c, local, static_cast<std::uint8_t>(image), Vector3()};
+            const auto h = old.grains.find(pair_key(a, c));
+            if (h != old.grains.end())
+              p.history = a < c ? as_vector(h->second) : -as_vector(h->second);
+            pairs.push_back(p);
+          }
+      };
+      if (!periodic[0] && !periodic[1] && !periodic[2])
+        for (unsigned int i = 0; i < n_local; ++i)
+          {
+            const int bx = bin_of(x[i], 0), by = bin_of(x[i], 1), bz = bin_of(x[i], 2);
+            for (int kz = std::max(0, bz - 1); kz <= std::min<int>(n_bins[2] - 1, bz + 1); ++kz)
+              for (int ky = std::max(0, by - 1); ky <= std::min<int>(n_bins[1] - 1, by + 1); ++ky)
+                for (int kx = std::max(0, bx - 1); kx <= std::min<int>(n_bins[0] - 1, bx + 1); ++kx)
+                  scan(i, (std::size_t(kz) * n_bins[1] + ky) * n_bins[0] + kx, 13);
+          }
+      else
+        for (unsigned int i = 0; i < n_local; ++i)
+          {
+            for (unsigned int d = 0; d < 3; ++d)
+              neighbours(d, bin_of(x[i], d));
+            for (unsigned int nz = 0; nz < n_around[2]; ++nz)
+              for (unsigned int ny = 0; ny < n_around[1]; ++ny)
+                for (unsigned int nx = 0; nx < n_around[0]; ++nx)
+                  {
+                    const Neighbour &kx = around[0][nx], &ky = around[1][ny], &kz = around[2][nz];
+                    scan(i,
+                         (std::size_t(kz.bin) * n_bins[1] + ky.bin) * n_bins[0] + kx.bin,
+                         9 * kz.image + 3 * ky.image + kx.image);
+                  }
+          }
 
+      periodic_pairs = std::any_of(pairs.begin(), pairs.end(), [](const Pair &p) {
+        return p.image != 13;
+      });
       wall_contacts.clear();
       for (unsigned int i = 0; i < n_local; ++i)
         {

@@ -38,7 +38,7 @@ namespace vofdem
     const double tolerance = 1e-9 * size;
     for (const auto &[id, type] : particles.boundary_conditions())
       {
-        if (type == ParticleBoundary::outflow)
+        if (type == ParticleBoundary::outflow || type == ParticleBoundary::periodic)
           continue;
         const std::string &name     = context.boundaries.names.at(id);
         const bool         friction = type == ParticleBoundary::wall;

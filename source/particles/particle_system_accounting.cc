@@ -108,8 +108,33 @@ namespace vofdem
     // would silently lose the particle.
     types::particle_index first_bad = numbers::invalid_unsigned_int;
     unsigned int          n_bad     = 0;
-    for (const auto &particle : particle_handler)
+    // Grains past a periodic side (`Particles = periodic`) come back at its partner: moved
+    // here, before deal.II sorts them into cells (it would lose them outside the mesh).
+    std::vector<const PeriodicPair *> wrap;
+    for (const auto &pair : context.boundaries.periodic)
+      if (boundary_types.at(pair.first) == ParticleBoundary::periodic)
+        wrap.push_back(&pair);
+    for (auto &particle : particle_handler)
       {
+        if (!wrap.empty())
+          {
+            Point<dim> x     = particle.get_location();
+            bool       moved = false;
+            for (const PeriodicPair *pair : wrap)
+              {
+                const unsigned int a      = pair->direction;
+                const double       length = pair->upper - pair->lower;
+                if (x[a] >= pair->upper)
+                  x[a] -= length * std::floor((x[a] - pair->lower) / length);
+                else if (x[a] < pair->lower)
+                  x[a] += length * std::ceil((pair->lower - x[a]) / length);
+                else
+                  continue;
+                moved = true;
+              }
+            if (moved)
+              particle.set_location(x);
+          }
         const Point<dim> &x      = particle.get_location();
         bool              finite = true;
         for (unsigned int d = 0; d < dim; ++d)

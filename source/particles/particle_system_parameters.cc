@@ -139,11 +139,13 @@ namespace vofdem
   {
     prm.declare_entry("Particles",
                       "unset",
-                      Patterns::Selection("unset|wall|symmetry|outflow"),
+                      Patterns::Selection("unset|wall|symmetry|outflow|periodic"),
                       "What particles do here: `wall` and `symmetry` keep them in "
                       "(crossing one is an error), `outflow` removes them and counts "
-                      "them in `particles_removed`. Must be set on every boundary "
-                      "when `subsection Particles` is enabled.");
+                      "them in `particles_removed`, `periodic` (a side of `Periodic "
+                      "boundaries` in `subsection Mesh`, one rank only for now) moves them to "
+                      "the partner side. Must be set on every boundary when `subsection "
+                      "Particles` is enabled.");
   }
 
 
@@ -383,9 +385,40 @@ namespace vofdem
                       "' has no particle condition: set `Particles = "
                       "wall|symmetry|outflow` in `subsection Boundary conditions / subsection " +
                       boundary_name + "`.");
+        const std::string here     = "subsection Boundary conditions / subsection " + boundary_name;
+        const bool        periodic = context.boundaries.is_periodic(id);
+        check_input(periodic == (type == "periodic") || (periodic && type != "outflow"),
+                    periodic ? "`Particles = outflow` in `" + here +
+                                 "` cannot be: the boundary is periodic (`Periodic boundaries` "
+                                 "in `subsection Mesh`); use `periodic`, `wall` or `symmetry`." :
+                               "`Particles = periodic` in `" + here +
+                                 "` needs the boundary in "
+                                 "a pair of `Periodic boundaries` in `subsection Mesh`.");
         boundary_types[id] = type == "wall"     ? ParticleBoundary::wall :
                              type == "symmetry" ? ParticleBoundary::symmetry :
+                             type == "periodic" ? ParticleBoundary::periodic :
                                                   ParticleBoundary::outflow;
+        if (type == "periodic")
+          {
+            check_input(Utilities::MPI::n_mpi_processes(context.mpi_communicator) == 1,
+                        "`Particles = periodic` in `" + here +
+                          "` runs on one MPI rank only "
+                          "for now (deal.II 9.4 sends no ghost grains across a periodic "
+                          "boundary): run without mpirun, or give the grains `wall` there.");
+            for (const auto &pair : context.boundaries.periodic)
+              if (pair.first == id || pair.second == id)
+                {
+                  const types::boundary_id partner = pair.first == id ? pair.second : pair.first;
+                  prm.enter_subsection(context.boundaries.names.at(partner));
+                  const std::string other = prm.get("Particles");
+                  prm.leave_subsection();
+                  check_input(other == "periodic",
+                              "`Particles = periodic` in `" + here +
+                                "` needs `Particles = "
+                                "periodic` on its partner '" +
+                                context.boundaries.names.at(partner) + "' too.");
+                }
+          }
       }
     prm.leave_subsection();
   }

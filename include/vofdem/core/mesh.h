@@ -42,6 +42,9 @@ namespace vofdem
     dealii::types::boundary_id first = 0, second = 0;
     /** The axis of the translation from `first` to `second` (found from the mesh). */
     unsigned int direction = 0;
+    /** The coordinates along `direction` of the two sides, lower first (from the mesh):
+        a point past `upper` is at x - (upper - lower), one before `lower` at x + it. */
+    double lower = 0, upper = 0;
   };
 
   /** The names of the boundary ids of the scene's mesh. */

@@ -13,6 +13,8 @@
 #include <vofdem/core/physics.h>
 #include <vofdem/dem/contact_laws.h>
 
+#include <array>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -147,8 +149,17 @@ namespace vofdem
       unsigned int                  i, j;       // indices into `grains`
       dealii::types::particle_index id_i, id_j; // their ids, to carry the history
       bool                          j_local;    // j is owned here: apply the reaction too
-      DEM::Vector3                  history;    // tangential spring
+      /** The periodic image of j in contact with i: periodic_shift[image] is added to x_j
+          (image 13 = none: no shift). Fits the padding after j_local. */
+      std::uint8_t image = 13;
+      DEM::Vector3 history; // tangential spring
     };
+    /** The 27 shifts of the periodic images (x, y, z each -1, 0, +1 periods; index
+        9 (k_z + 1) + 3 (k_y + 1) + (k_x + 1)), zero along axes that are not periodic. */
+    std::array<DEM::Vector3, 27> periodic_shift;
+    /** Does some pair of the lists touch through a periodic boundary (image != 13)? Then
+        the force loop adds the shifts (a loop of its own: the plain one stays as fast). */
+    bool periodic_pairs = false;
 
     /**
      * A wall of the DEM: an infinite plane (a flat boundary, or one plane of a
@@ -212,7 +223,7 @@ namespace vofdem
     void
     step(const double dt);
 
-    template <typename Law>
+    template <typename Law, bool periodic>
     void
     compute_forces_with();
 

@@ -30,7 +30,9 @@ namespace vofdem
     unset,
     wall,
     symmetry,
-    outflow
+    outflow,
+    /** A side of `Periodic boundaries`: the grain leaves into the partner side. */
+    periodic
   };
 
   /**
