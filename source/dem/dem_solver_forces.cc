@@ -124,17 +124,17 @@ namespace vofdem
               {
                 // Two sleeping grains: the contact stays as it was (history kept),
                 // and still counts.
-                const double reach = r_[i] + r_[j];
-                Vector3      d     = x_[j] - x_[i];
-                if constexpr (periodic)
-                  d += periodic_shift[p.image];
+                const double  reach = r_[i] + r_[j];
+                const Vector3 d     = periodic ? Vector3(x_[j] + periodic_shift[p.image] - x_[i]) :
+                                                 Vector3(x_[j] - x_[i]);
                 if (d.norm_square() < reach * reach && (p.j_local || p.id_i < p.id_j))
                   ++n_contacts;
                 continue;
               }
-            Vector3 d = x_[j] - x_[i];
-            if constexpr (periodic)
-              d += periodic_shift[p.image]; // (j's periodic image; 0 for image 13)
+            // (with j's periodic image; the plain difference otherwise: a `d +=` after it
+            // made the compiler spill x_i through the stack, 20 % slower)
+            const Vector3 d =
+              periodic ? Vector3(x_[j] + periodic_shift[p.image] - x_[i]) : Vector3(x_[j] - x_[i]);
             const double reach = r_[i] + r_[j];
             const double d2    = d.norm_square();
             if (d2 >= reach * reach)

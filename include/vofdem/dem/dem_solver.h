@@ -154,12 +154,6 @@ namespace vofdem
       std::uint8_t image = 13;
       DEM::Vector3 history; // tangential spring
     };
-    /** The 27 shifts of the periodic images (x, y, z each -1, 0, +1 periods; index
-        9 (k_z + 1) + 3 (k_y + 1) + (k_x + 1)), zero along axes that are not periodic. */
-    std::array<DEM::Vector3, 27> periodic_shift;
-    /** Does some pair of the lists touch through a periodic boundary (image != 13)? Then
-        the force loop adds the shifts (a loop of its own: the plain one stays as fast). */
-    bool periodic_pairs = false;
 
     /**
      * A wall of the DEM: an infinite plane (a flat boundary, or one plane of a
@@ -387,5 +381,12 @@ namespace vofdem
     fill_statistics(GridSums &sums);
     void
     report_statistics(Statistics &statistics, const GridSums &sums);
+
+    /** The 27 shifts of the periodic images (x, y, z each -1, 0, +1 periods; index
+        9 (k_z + 1) + 3 (k_y + 1) + (k_x + 1)), zero along axes that are not periodic. */
+    std::array<DEM::Vector3, 27> periodic_shift;
+    /** Does some pair of the lists touch through a periodic boundary (image != 13)? Then
+        the force loop adds the shifts (a loop of its own: the plain one stays as fast). */
+    bool periodic_pairs = false;
   };
 } // namespace vofdem
