@@ -31,7 +31,10 @@ namespace vofdem
 
   template <int dim>
   template <typename Law, bool periodic>
-  void
+  // (GCC 12's SLP vectoriser packs x_j - x_i into 16-byte loads of x_i spilled as 8-byte
+  // stores: a store-forwarding stall on every pair, 25-35 % of the loop; without it the loop
+  // is as fast as before the periodic images)
+  __attribute__((optimize("no-tree-slp-vectorize"))) void
   DEMSolver<dim>::compute_forces_with()
   {
     const double       dt = dt_step;
