@@ -189,6 +189,8 @@ vofdem_convergence_test(fluid/taylor_green PRM scenes/fluid_taylor_green.prm LEV
   ORDERS "velocity_error_l2>=3,pressure_error_l2=2")
 vofdem_reference_test(fluid/taylor_green_energy PRM scenes/fluid_taylor_green.prm
   CHECKS "fluid_kinetic_energy=8.080548643885654:5e-4,velocity_error_l2<=0.0126")
+vofdem_restart_test(fluid/taylor_green_restart_np1 PRM scenes/fluid_taylor_green_restart.prm RANKS 1 SPLIT_STEP 4)
+vofdem_restart_test(fluid/taylor_green_restart_np2 PRM scenes/fluid_taylor_green_restart.prm RANKS 2 SPLIT_STEP 6)
 vofdem_reference_test(fluid/taylor_green_energy_np2 PRM scenes/fluid_taylor_green.prm RANKS 2
   CHECKS "fluid_kinetic_energy=8.080548643885654:5e-4,velocity_error_l2<=0.0126")
 vofdem_convergence_test(fluid/mms_2d_taylor_hood PRM scenes/mms_2d.prm LEVELS "2 3 4 5"

@@ -122,7 +122,7 @@ namespace vofdem
       if (particles == nullptr)
         return; // (check() says so)
       // x_ref and a flag (1: set), as properties of the grain
-      reference = particles->layout().add("reference_position", 3, true);
+      reference = particles->layout().add("reference_position", dim, true);
       has_ref   = particles->layout().add("reference_set", 1, false);
     }
 
