@@ -102,3 +102,9 @@ vofdem_error_test(bad_input/periodic_pair_twice PRM bad_input/periodic_pair_twic
 vofdem_error_test(bad_input/turbulence_without_fluid PRM bad_input/turbulence_without_fluid.prm MESSAGE "`Model` in `subsection Turbulence` needs the fluid")
 vofdem_error_test(bad_input/turbulence_laplacian PRM bad_input/turbulence_laplacian.prm MESSAGE "`Viscous term = laplacian`" "use `Viscous term = stress`")
 vofdem_error_test(bad_input/turbulence_smagorinsky_zero PRM bad_input/turbulence_smagorinsky_zero.prm MESSAGE "`Smagorinsky constant` in `subsection Turbulence` must be > 0")
+# Postprocessors of the bed scenes, and the statistics interval.
+vofdem_error_test(bad_input/bed_shear_stress_not_periodic PRM bad_input/bed_shear_stress_not_periodic.prm MESSAGE "`Flow boundary` in `subsection Postprocess / subsection Bed shear stress` ('ymax') must be one side of a pair of `Periodic boundaries`")
+vofdem_error_test(bad_input/bed_shear_stress_lid_not_a_number PRM bad_input/bed_shear_stress_lid_not_a_number.prm MESSAGE "`Lid height` in `subsection Postprocess / subsection Bed shear stress` must be a height in m" "'top'")
+vofdem_error_test(bad_input/grain_motion_region PRM bad_input/grain_motion_region.prm MESSAGE "`Region` in `subsection Postprocess / subsection Grain motion` needs two corners")
+vofdem_error_test(bad_input/grain_motion_bed_bottom PRM bad_input/grain_motion_bed_bottom.prm MESSAGE "`Bed bottom` in `subsection Postprocess / subsection Grain motion` must be `auto` or a height in m" "'floor'")
+vofdem_error_test(bad_input/statistics_interval_zero PRM bad_input/statistics_interval_zero.prm MESSAGE "Statistics interval")

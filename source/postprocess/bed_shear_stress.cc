@@ -67,11 +67,7 @@ namespace vofdem
                         Patterns::Anything(),
                         "Height (along -g, m) of the rigid lid (`Fluid = slip`) above the bed: "
                         "the top of the water pushed by the body force.");
-      prm.declare_entry("Bed bottom",
-                        "auto",
-                        Patterns::Anything(),
-                        "Height (along -g, m) of the floor the bed lies on; `auto`: the lowest "
-                        "point of the mesh.");
+      declare_bed_bottom(prm);
       prm.leave_subsection();
     }
 
@@ -81,17 +77,13 @@ namespace vofdem
       prm.enter_subsection("Bed shear stress");
       boundary_name           = prm.get("Flow boundary");
       const std::string lid_s = prm.get("Lid height");
-      const std::string bot_s = prm.get("Bed bottom");
+      bottom_given            = parse_bed_bottom(prm, where, bottom);
       prm.leave_subsection();
       check_input(!boundary_name.empty(),
                   "The `bed shear stress` postprocessor needs `Flow boundary` in `" + where +
                     "` (a boundary of a periodic pair across the flow).");
       check_input(parse_number(lid_s, lid),
                   "`Lid height` in `" + where + "` must be a height in m (it is '" + lid_s + "').");
-      bottom_given = bot_s != "auto";
-      check_input(!bottom_given || parse_number(bot_s, bottom),
-                  "`Bed bottom` in `" + where + "` must be `auto` or a height in m (it is '" +
-                    bot_s + "').");
     }
 
     void
@@ -128,7 +120,7 @@ namespace vofdem
     {
       const auto           c  = fluid->constants();
       const double         g  = c.gravity.norm();
-      const Tensor<1, dim> up = g > 0 ? -c.gravity / g : unit_up();
+      const Tensor<1, dim> up = upward(fluid);
       if (width == 0)
         measure_mesh(context, up);
 
@@ -191,14 +183,6 @@ namespace vofdem
     }
 
   private:
-    static Tensor<1, dim>
-    unit_up()
-    {
-      Tensor<1, dim> e;
-      e[dim - 1] = 1;
-      return e;
-    }
-
     double
     floor_height() const
     {

@@ -22,6 +22,7 @@
 #include <vofdem/postprocess/csv_file.h>
 #include <vofdem/postprocess/postprocessor.h>
 
+#include "bed_level.h"
 #include <cmath>
 #include <cstdlib>
 
@@ -49,11 +50,7 @@ namespace vofdem
     declare_parameters(ParameterHandler &prm)
     {
       prm.enter_subsection("Bed statistics");
-      prm.declare_entry("Bed bottom",
-                        "auto",
-                        Patterns::Anything(),
-                        "Height (along -g, m) of the bottom of the bed for `bed_height` and "
-                        "`bed_void_fraction`; `auto`: the lowest point of the mesh.");
+      declare_bed_bottom(prm);
       prm.declare_entry("Measurement slab",
                         "",
                         Patterns::Anything(),
@@ -74,14 +71,7 @@ namespace vofdem
                   "`Measurement slab` in `" + where +
                     "` needs two heights 'z1, z2' with z1 < z2 (it is '" +
                     prm.get("Measurement slab") + "').");
-      const std::string bottom = prm.get("Bed bottom");
-      bottom_given             = bottom != "auto";
-      if (bottom_given)
-        {
-          check_input(parse_number(bottom, floor),
-                      "`Bed bottom` in `" + where + "` must be `auto` or a height in m (it is '" +
-                        bottom + "').");
-        }
+      bottom_given = parse_bed_bottom(prm, where, floor);
       prm.leave_subsection();
       values.assign(slab.empty() ? 2 : 4, 0.);
     }

@@ -58,11 +58,7 @@ namespace vofdem
                         Patterns::Double(0.),
                         "The surface grains: reference centres within this many mean "
                         "diameters below the bed surface z_b (> 0).");
-      prm.declare_entry("Bed bottom",
-                        "auto",
-                        Patterns::Anything(),
-                        "Height (along -g, m) of the floor the bed lies on; `auto`: the lowest "
-                        "point of the mesh.");
+      declare_bed_bottom(prm);
       prm.declare_entry("Region",
                         "",
                         Patterns::Anything(),
@@ -79,15 +75,11 @@ namespace vofdem
       reference_time                = prm.get_double("Reference time");
       moved                         = prm.get_double("Moved distance");
       layer                         = prm.get_double("Surface layer");
-      const std::string bottom_text = prm.get("Bed bottom");
       const std::string region_text = prm.get("Region");
+      bottom_given                  = parse_bed_bottom(prm, where, bottom);
       prm.leave_subsection();
       check_input(moved > 0, "`Moved distance` in `" + where + "` must be > 0 (diameters).");
       check_input(layer > 0, "`Surface layer` in `" + where + "` must be > 0 (diameters).");
-      bottom_given = bottom_text != "auto";
-      check_input(!bottom_given || parse_number(bottom_text, bottom),
-                  "`Bed bottom` in `" + where + "` must be `auto` or a height in m (it is '" +
-                    bottom_text + "').");
       const auto corners = split_and_trim(region_text, ':');
       check_input(corners.empty() || corners.size() == 2,
                   "`Region` in `" + where +
@@ -129,12 +121,7 @@ namespace vofdem
     void
     connect(const SimulationContext<dim> &context) override
     {
-      if (auto *fluid = context.template find<FluidSolver<dim>>())
-        {
-          const Tensor<1, dim> g = fluid->constants().gravity;
-          if (g.norm() > 0)
-            up = -g / g.norm();
-        }
+      up = upward(context.template find<FluidSolver<dim>>());
     }
 
     void
@@ -142,12 +129,7 @@ namespace vofdem
     {
       if (!bottom_given && !floor_known)
         {
-          double low_z = std::numeric_limits<double>::max();
-          for (const auto &cell : context.triangulation.active_cell_iterators())
-            if (cell->is_locally_owned())
-              for (const auto v : cell->vertex_indices())
-                low_z = std::min(low_z, up * cell->vertex(v));
-          bottom      = Utilities::MPI::min(low_z, context.mpi_communicator);
+          bottom      = lowest_height(context.triangulation, up, context.mpi_communicator);
           floor_known = true;
         }
       if (context.time.time < reference_time * (1 - 1e-12))
@@ -232,18 +214,10 @@ namespace vofdem
     double               bottom         = 0;
     bool                 has_region     = false;
     Point<dim>           low, high;
-    Tensor<1, dim>       up        = unit_vector();
+    Tensor<1, dim>       up;
     ParticleSystem<dim> *particles = nullptr;
     unsigned int         reference = 0, has_ref = 0;
     std::vector<double>  values = std::vector<double>(3, 0.);
-
-    static Tensor<1, dim>
-    unit_vector()
-    {
-      Tensor<1, dim> e;
-      e[dim - 1] = 1;
-      return e;
-    }
   };
 } // namespace vofdem
 
