@@ -134,13 +134,8 @@ namespace vofdem
         }
       if (context.time.time < reference_time * (1 - 1e-12))
         return;
-      // (z_b only if some grain takes its reference now)
-      bool new_grains = false;
-      for (const auto &particle : particles->handler())
-        new_grains |= particle.get_properties()[has_ref] == 0;
-      BedLevel bed;
-      if (Utilities::MPI::logical_or(new_grains, context.mpi_communicator))
-        bed = bed_level(*particles, up, bottom, context.mpi_communicator);
+      // (z_b for the grains that take their reference now)
+      const BedLevel     bed  = bed_level(*particles, up, bottom, context.mpi_communicator);
       const unsigned int slot = particles->diameter_slot();
       ExactSum           count, n_moved, distance;
       for (auto &particle : particles->handler())
