@@ -190,7 +190,10 @@ vofdem_convergence_test(fluid/taylor_green PRM scenes/fluid_taylor_green.prm LEV
 vofdem_reference_test(fluid/taylor_green_energy PRM scenes/fluid_taylor_green.prm
   CHECKS "fluid_kinetic_energy=8.080548643885654:5e-4,velocity_error_l2<=0.0126")
 vofdem_restart_test(fluid/taylor_green_restart_np1 PRM scenes/fluid_taylor_green_restart.prm RANKS 1 SPLIT_STEP 4)
-vofdem_restart_test(fluid/taylor_green_restart_np2 PRM scenes/fluid_taylor_green_restart.prm RANKS 2 SPLIT_STEP 6)
+# On 2 ranks with the tolerances of fluid/restart_np2 (its MUMPS solve is not bitwise
+# reproducible under load either; bit for bit in the runs so far).
+vofdem_restart_test(fluid/taylor_green_restart_np2 PRM scenes/fluid_taylor_green_restart.prm RANKS 2 SPLIT_STEP 6
+  TOLERANCES "-2 -r 1e-10 -a 1e-9" COLUMN_TOLERANCES "fluid_residual:-r 1e-4")
 vofdem_reference_test(fluid/taylor_green_energy_np2 PRM scenes/fluid_taylor_green.prm RANKS 2
   CHECKS "fluid_kinetic_energy=8.080548643885654:5e-4,velocity_error_l2<=0.0126")
 vofdem_convergence_test(fluid/mms_2d_taylor_hood PRM scenes/mms_2d.prm LEVELS "2 3 4 5"
@@ -246,12 +249,17 @@ vofdem_compare_test(fluid/transient_q1_gmres_np1_np2 PRM scenes/fluid_transient_
   TOLERANCES "-2 -r 1e-9 -a 1e-10")
 # Restart = unbroken run, bit for bit (wall time aside), at a checkpoint step.
 vofdem_restart_test(fluid/restart_np1 PRM scenes/fluid_transient.prm RANKS 1 SPLIT_STEP 10)
-# On 2 ranks under load the final Newton residual (about 1e-12, below the tolerance 1e-11) is
-# not bitwise reproducible: seen 1.0e-20 apart (2.6e-8 relative) in 1 of 3 runs while two
-# other runs shared the 2 cores (session 14), every other column identical. That column to
-# 1e-18 absolute, every other column bit for bit (the checkpoint bytes are then not compared).
+# On 2 ranks the fluid's direct solve (MUMPS, whose dynamic scheduling of the fronts between
+# the processes depends on their load) is not reproducible to the last bit, as for
+# coupling/settling_restart_np2. Seen: the final Newton residual (about 1e-12, below the
+# tolerance 1e-11) 1.0e-20 apart in 1 of 3 loaded runs (session 14); in a CI run (session
+# 17) the last two rows 7.6e-18 apart in that residual (7.8e-6 relative) and every other
+# column within 7.4e-12 relative (the largest in the small pressure-probe values, 2.6e-12 in
+# the forces). Every column to 1e-10 relative, fluid_residual to 1e-4 relative: an error of
+# the restart (a lost BDF2 history is one first-order step, local error ~dt^2 u_tt with
+# dt = 0.02) is orders of magnitude above that.
 vofdem_restart_test(fluid/restart_np2 PRM scenes/fluid_transient.prm RANKS 2 SPLIT_STEP 15
-  TOLERANCES "-2 -r 0 -a 0" COLUMN_TOLERANCES "fluid_residual:-r 1e300 -a 1e-18")
+  TOLERANCES "-2 -r 1e-10 -a 1e-9" COLUMN_TOLERANCES "fluid_residual:-r 1e-4")
 # Temporal orders with variable dt (CFL-controlled, every dt halves with the CFL number).
 vofdem_convergence_test(fluid/bdf2_order PRM scenes/bdf_order.prm VARY "Fluid/Maximum CFL"
   VALUES "0.2 0.1 0.05 0.025" ORDERS "velocity_error_l2=2")
