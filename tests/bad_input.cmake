@@ -105,3 +105,9 @@ vofdem_error_test(bad_input/turbulence_smagorinsky_zero PRM bad_input/turbulence
 vofdem_error_test(bad_input/dem_periodic_np2 PRM bad_input/dem_periodic_np2.prm RANKS 2 MESSAGE "`Particles = periodic`" "runs on one MPI rank only")
 vofdem_error_test(bad_input/particles_periodic_without_pair PRM bad_input/particles_periodic_without_pair.prm MESSAGE "`Particles = periodic` in `subsection Boundary conditions / subsection zmax` needs the boundary in a pair")
 vofdem_error_test(bad_input/particles_outflow_on_periodic PRM bad_input/particles_outflow_on_periodic.prm MESSAGE "`Particles = outflow` in `subsection Boundary conditions / subsection xmin` cannot be")
+# Postprocessors of the bed scenes, and the statistics interval.
+vofdem_error_test(bad_input/bed_shear_stress_not_periodic PRM bad_input/bed_shear_stress_not_periodic.prm MESSAGE "`Flow boundary` in `subsection Postprocess / subsection Bed shear stress` ('ymax') must be one side of a pair of `Periodic boundaries`")
+vofdem_error_test(bad_input/bed_shear_stress_lid_not_a_number PRM bad_input/bed_shear_stress_lid_not_a_number.prm MESSAGE "`Lid height` in `subsection Postprocess / subsection Bed shear stress` must be a height in m" "'top'")
+vofdem_error_test(bad_input/grain_motion_region PRM bad_input/grain_motion_region.prm MESSAGE "`Region` in `subsection Postprocess / subsection Grain motion` needs two corners")
+vofdem_error_test(bad_input/grain_motion_bed_bottom PRM bad_input/grain_motion_bed_bottom.prm MESSAGE "`Bed bottom` in `subsection Postprocess / subsection Grain motion` must be `auto` or a height in m" "'floor'")
+vofdem_error_test(bad_input/statistics_interval_zero PRM bad_input/statistics_interval_zero.prm MESSAGE "Statistics interval")
