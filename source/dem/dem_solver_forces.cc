@@ -31,10 +31,7 @@ namespace vofdem
 
   template <int dim>
   template <typename Law, bool periodic>
-  // (GCC 12's SLP vectoriser packs x_j - x_i into 16-byte loads of x_i spilled as 8-byte
-  // stores: a store-forwarding stall on every pair, 25-35 % of the loop; without it the loop
-  // is as fast as before the periodic images)
-  __attribute__((optimize("no-tree-slp-vectorize"))) void
+  void
   DEMSolver<dim>::compute_forces_with()
   {
     const double       dt = dt_step;
@@ -127,19 +124,27 @@ namespace vofdem
               {
                 // Two sleeping grains: the contact stays as it was (history kept),
                 // and still counts.
-                const double  reach = r_[i] + r_[j];
-                const Vector3 d     = periodic ? Vector3(x_[j] + periodic_shift[p.image] - x_[i]) :
-                                                 Vector3(x_[j] - x_[i]);
-                if (d.norm_square() < reach * reach && (p.j_local || p.id_i < p.id_j))
+                const double reach = r_[i] + r_[j];
+                if constexpr (periodic)
+                  {
+                    if ((x_[j] + periodic_shift[p.image] - x_[i]).norm_square() < reach * reach &&
+                        (p.j_local || p.id_i < p.id_j))
+                      ++n_contacts;
+                  }
+                else if ((x_[j] - x_[i]).norm_square() < reach * reach && (p.j_local || p.id_i < p.id_j))
                   ++n_contacts;
                 continue;
               }
-            // (with j's periodic image; the plain difference otherwise: a `d +=` after it
-            // made the compiler spill x_i through the stack, 20 % slower)
-            const Vector3 d =
-              periodic ? Vector3(x_[j] + periodic_shift[p.image] - x_[i]) : Vector3(x_[j] - x_[i]);
-            const double reach = r_[i] + r_[j];
-            const double d2    = d.norm_square();
+            // (j at its periodic image if the lists have pairs across a periodic boundary:
+            // a run-time or `?:` choice, or a helper function, between the two here made
+            // GCC 12 spill x_i and reload it as one 16-byte vector, a store-forwarding stall
+            // per pair, dem: forces 15-30 % slower on dem-settle; `if constexpr` keeps the
+            // plain loop as it was)
+            Vector3 d = x_[j] - x_[i];
+            if constexpr (periodic)
+              d += periodic_shift[p.image];
+            const double  reach = r_[i] + r_[j];
+            const double  d2    = d.norm_square();
             if (d2 >= reach * reach)
               {
                 // Not touching (most list entries): no square root, and the

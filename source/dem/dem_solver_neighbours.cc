@@ -252,10 +252,12 @@ namespace vofdem
           }
       };
       // The grains of bin b (image `image` of them) that may touch grain i: pairs.
-      const auto scan = [&](const unsigned int i, const std::size_t b, const unsigned int image) {
+      // (x_i: grain i moved by minus the shift of the image, or x[i] itself)
+      const auto scan = [&](const unsigned int i,
+                            const Vector3     &x_i,
+                            const std::size_t  b,
+                            const unsigned int image) __attribute__((always_inline)) {
         const double r_i = r_[i];
-        // (the image of j: x_i moved by minus the shift, once per bin)
-        const Vector3 x_i = image == 13 ? x[i] : x[i] - periodic_shift[image];
         for (unsigned int m = start[b]; m < start[b + 1]; ++m)
           {
             const unsigned int j     = members[m];
@@ -280,7 +282,7 @@ namespace vofdem
             for (int kz = std::max(0, bz - 1); kz <= std::min<int>(n_bins[2] - 1, bz + 1); ++kz)
               for (int ky = std::max(0, by - 1); ky <= std::min<int>(n_bins[1] - 1, by + 1); ++ky)
                 for (int kx = std::max(0, bx - 1); kx <= std::min<int>(n_bins[0] - 1, bx + 1); ++kx)
-                  scan(i, (std::size_t(kz) * n_bins[1] + ky) * n_bins[0] + kx, 13);
+                  scan(i, x[i], (std::size_t(kz) * n_bins[1] + ky) * n_bins[0] + kx, 13);
           }
       else
         for (unsigned int i = 0; i < n_local; ++i)
@@ -292,9 +294,11 @@ namespace vofdem
                 for (unsigned int nx = 0; nx < n_around[0]; ++nx)
                   {
                     const Neighbour &kx = around[0][nx], &ky = around[1][ny], &kz = around[2][nz];
+                    const unsigned int image = 9 * kz.image + 3 * ky.image + kx.image;
                     scan(i,
+                         image == 13 ? x[i] : Vector3(x[i] - periodic_shift[image]),
                          (std::size_t(kz.bin) * n_bins[1] + ky.bin) * n_bins[0] + kx.bin,
-                         9 * kz.image + 3 * ky.image + kx.image);
+                         image);
                   }
           }
 
