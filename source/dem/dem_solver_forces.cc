@@ -20,15 +20,17 @@ namespace vofdem
   {
     SectionTimer::Scope scope(context.timer, "dem: forces");
     if (law == "hertz")
-      compute_forces_with<DEM::HertzMindlin>();
+      periodic_pairs ? compute_forces_with<DEM::HertzMindlin, true>() :
+                       compute_forces_with<DEM::HertzMindlin, false>();
     else
-      compute_forces_with<DEM::LinearSpringDashpot>();
+      periodic_pairs ? compute_forces_with<DEM::LinearSpringDashpot, true>() :
+                       compute_forces_with<DEM::LinearSpringDashpot, false>();
   }
 
 
 
   template <int dim>
-  template <typename Law>
+  template <typename Law, bool periodic>
   void
   DEMSolver<dim>::compute_forces_with()
   {
@@ -123,11 +125,24 @@ namespace vofdem
                 // Two sleeping grains: the contact stays as it was (history kept),
                 // and still counts.
                 const double reach = r_[i] + r_[j];
-                if ((x_[j] - x_[i]).norm_square() < reach * reach && (p.j_local || p.id_i < p.id_j))
+                if constexpr (periodic)
+                  {
+                    if ((x_[j] + periodic_shift[p.image] - x_[i]).norm_square() < reach * reach &&
+                        (p.j_local || p.id_i < p.id_j))
+                      ++n_contacts;
+                  }
+                else if ((x_[j] - x_[i]).norm_square() < reach * reach && (p.j_local || p.id_i < p.id_j))
                   ++n_contacts;
                 continue;
               }
-            const Vector3 d     = x_[j] - x_[i];
+            // (j at its periodic image if the lists have pairs across a periodic boundary:
+            // a run-time or `?:` choice, or a helper function, between the two here made
+            // GCC 12 spill x_i and reload it as one 16-byte vector, a store-forwarding stall
+            // per pair, dem: forces 15-30 % slower on dem-settle; `if constexpr` keeps the
+            // plain loop as it was)
+            Vector3 d = x_[j] - x_[i];
+            if constexpr (periodic)
+              d += periodic_shift[p.image];
             const double  reach = r_[i] + r_[j];
             const double  d2    = d.norm_square();
             if (d2 >= reach * reach)
