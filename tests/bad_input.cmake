@@ -111,3 +111,6 @@ vofdem_error_test(bad_input/bed_shear_stress_lid_not_a_number PRM bad_input/bed_
 vofdem_error_test(bad_input/grain_motion_region PRM bad_input/grain_motion_region.prm MESSAGE "`Region` in `subsection Postprocess / subsection Grain motion` needs two corners")
 vofdem_error_test(bad_input/grain_motion_bed_bottom PRM bad_input/grain_motion_bed_bottom.prm MESSAGE "`Bed bottom` in `subsection Postprocess / subsection Grain motion` must be `auto` or a height in m" "'floor'")
 vofdem_error_test(bad_input/statistics_interval_zero PRM bad_input/statistics_interval_zero.prm MESSAGE "Statistics interval")
+vofdem_error_test(bad_input/bedload_not_periodic PRM bad_input/bedload_not_periodic.prm MESSAGE "`Flow boundary` in `subsection Postprocess / subsection Bedload` ('ymax') must be one side of a pair of `Periodic boundaries`")
+vofdem_error_test(bad_input/bedload_without_boundary PRM bad_input/bedload_without_boundary.prm MESSAGE "The `bedload` postprocessor needs `Flow boundary`")
+vofdem_error_test(bad_input/bedload_without_grains PRM bad_input/bedload_without_grains.prm MESSAGE "The `bedload` postprocessor in `List` of `subsection Postprocess` needs grains")

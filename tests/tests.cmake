@@ -110,7 +110,7 @@ vofdem_restart_test(scenes/statistics_interval_restart PRM scenes/dem-settle-5k-
 # across it and the same pair colliding inside (half a period along) end with the same
 # kinetic energy (e^2 of the pair's, 5e-15 apart) and centroid; a third grain crosses it
 # (centroid 16 mm / 3); the restart keeps it bit for bit.
-set(_dem_periodic "particles=3:0,particles_reinserted=0:0,particle_kinetic_energy=7.37793950948057e-06:1e-12,particle_centroid_x=0.00533333333333333:1e-12,contacts=0:0")
+set(_dem_periodic "particles=3:0,particles_reinserted=0:0,particle_kinetic_energy=7.37793950948057e-06:1e-12,particle_centroid_x=0.00533333333333333:1e-12,contacts=0:0,bedload_rate=2.9088820866572157e-05:1e-12")
 vofdem_reference_test(dem/periodic PRM scenes/dem_periodic.prm CHECKS "${_dem_periodic}")
 vofdem_reference_test(dem/periodic_middle PRM scenes/dem_periodic_middle.prm CHECKS "${_dem_periodic}")
 vofdem_restart_test(dem/periodic_restart PRM scenes/dem_periodic_restart.prm RANKS 1 SPLIT_STEP 500)
