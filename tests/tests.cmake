@@ -569,3 +569,14 @@ vofdem_restart_test(vof/grain_through_surface_amr_restart_np1 PRM scenes/vof_gra
 # boundary splits a family: physics checks only).
 vofdem_reference_test(vof/grain_through_surface_amr_np2 PRM scenes/vof_grain_through_surface_amr.prm RANKS 2
   CHECKS "${_three_phase},mean_particle_velocity_z=-0.185061:2e-3")
+
+# The refinement-study driver (scripts/study.py) on the Taylor-Green vortex, levels 3-5 on 2
+# ranks: the observed order of the velocity error 4.3 (checked in 3.5-5), the Richardson
+# estimates (error below the finest's; kinetic energy within 5e-4 of the exact 8.08055: 8.08084
+# seen, the time step is not refined), --reuse, an unknown column (tests/scripts/check_study.py).
+add_test(NAME scripts/study_taylor_green_np2
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_study.py
+    ${VOFDEM_SOURCE_DIR}/scripts/study.py $<TARGET_FILE:vofdem>
+    ${CMAKE_CURRENT_SOURCE_DIR}/scenes/fluid_taylor_green.prm
+    ${CMAKE_CURRENT_BINARY_DIR}/work/scripts/study_taylor_green_np2 2)
+_vofdem_labels(scripts/study_taylor_green_np2 2 quick)
