@@ -565,6 +565,12 @@ vofdem_restart_test(vof/grain_through_surface_restart_np1 PRM scenes/vof_grain_t
 vofdem_reference_test(vof/grain_through_surface_amr PRM scenes/vof_grain_through_surface_amr.prm
   CHECKS "${_three_phase},mean_particle_velocity_z=-0.185061:2e-3,mean_particle_velocity_z=-0.184950640331414:1e-12")
 vofdem_restart_test(vof/grain_through_surface_amr_restart_np1 PRM scenes/vof_grain_through_surface_amr_restart.prm RANKS 1 SPLIT_STEP 50)
+# The restarts on 2 ranks: the fluid's MUMPS solve is not bitwise reproducible there (as for
+# fluid/restart_np2), so every column to 1e-10 relative and fluid_residual to 1e-4.
+vofdem_restart_test(vof/grain_through_surface_restart_np2 PRM scenes/vof_grain_through_surface_restart.prm RANKS 2 SPLIT_STEP 40
+  TOLERANCES "-2 -r 1e-10 -a 1e-9" COLUMN_TOLERANCES "fluid_residual:-r 1e-4")
+vofdem_restart_test(vof/grain_through_surface_amr_restart_np2 PRM scenes/vof_grain_through_surface_amr_restart.prm RANKS 2 SPLIT_STEP 50
+  TOLERANCES "-2 -r 1e-10 -a 1e-9" COLUMN_TOLERANCES "fluid_residual:-r 1e-4")
 # The adaptive scene on 2 ranks (the mesh may differ by a few cells where a partition
 # boundary splits a family: physics checks only).
 vofdem_reference_test(vof/grain_through_surface_amr_np2 PRM scenes/vof_grain_through_surface_amr.prm RANKS 2
