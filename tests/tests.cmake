@@ -380,6 +380,15 @@ vofdem_reference_test(coupling/chepil_lift PRM scenes/coupling_chepil_lift.prm
 # The same grain outside the void fraction band of the bed surface: no lift, 0 surface grains.
 vofdem_reference_test(coupling/chepil_lift_band PRM scenes/coupling_chepil_lift_band.prm
   CHECKS "bed_surface_grains=0:0,total_lift_force<=0,total_drag_force=7.3175565624969e-05:1e-12")
+# Three phases: the grain under a free surface (in water) has the lift, 0.85 of its drag
+# (measured 0.85 x 7.31761249260015e-05 to 1e-15; the drag 5e-6 from the one-phase scene's);
+# above it (in air, here as viscous as the water) none, though it feels the air's drag.
+vofdem_reference_test(coupling/chepil_lift_water PRM scenes/coupling_chepil_lift_water.prm
+  CHECKS "bed_surface_grains=1:0,total_lift_force=6.21992307812237e-05:1e-4,total_drag_force=7.3175565624969e-05:1e-4,total_lift_force=6.21997061871013e-05:1e-12,total_drag_force=7.31761249260015e-05:1e-12")
+vofdem_reference_test(coupling/chepil_lift_water_np2 PRM scenes/coupling_chepil_lift_water.prm RANKS 2
+  CHECKS "bed_surface_grains=1:0,total_lift_force=6.21997061871013e-05:1e-10,total_drag_force=7.31761249260015e-05:1e-10")
+vofdem_reference_test(coupling/chepil_lift_air PRM scenes/coupling_chepil_lift_air.prm
+  CHECKS "bed_surface_grains=0:0,total_lift_force<=0,total_drag_force=7.3175565624969e-05:1e-3,total_drag_force=7.31553076599675e-05:1e-12")
 # zanke lift with Zanke's drag fluctuation and the saffman-mei shear lift: the formulas are
 # checked to 1e-14 in unit/lift_models; here the shear lift within 8 % of Saffman-Mei in the
 # undisturbed flow (u_r = 0.0075 m/s, |omega| = 1 1/s: 3.82768e-7 N; measured -7.0 %: the one-way
