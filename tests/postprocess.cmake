@@ -57,3 +57,12 @@ vofdem_reference_test(postprocess/grain_motion_np2 PRM scenes/postprocess_grain_
   CHECKS "${_grain_motion}")
 vofdem_restart_test(postprocess/grain_motion_restart PRM scenes/postprocess_grain_motion.prm
   RANKS 1 SPLIT_STEP 15)
+
+# Scour metrics (`Scour metrics = true`) on a hand-made bed whose four top grains move one
+# column along x (tests/postprocess/scour_shift.prm.in): depth and deposition of one layer
+# spacing at the two columns' centres, eroded = deposited = four grains, exactly; on 2 ranks
+# too, and through a restart between two profiles (the reference is in the checkpoint).
+set(_scour "scour_depth_max=0.0025:1e-9,scour_x_max=0.0125:1e-12,deposition_height_max=0.0025:1e-9,deposition_x_max=0.0175:1e-12,eroded_volume=1.67551608191456e-08:1e-9,deposited_volume=1.67551608191456e-08:1e-9,particles=60:0")
+vofdem_reference_test(postprocess/scour_shift PRM postprocess/scour_shift.prm CHECKS "${_scour}")
+vofdem_reference_test(postprocess/scour_shift_np2 PRM postprocess/scour_shift.prm RANKS 2 CHECKS "${_scour}")
+vofdem_restart_test(postprocess/scour_shift_restart PRM postprocess/scour_shift_restart.prm RANKS 1 SPLIT_STEP 250)

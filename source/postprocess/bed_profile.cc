@@ -88,6 +88,22 @@ namespace vofdem
                         "the window crosses this. Half the fraction inside the bed puts it at "
                         "the top of the top layer's grains: about 0.3 for a random bed of "
                         "spheres (3D), 0.4 of discs (2D).");
+      prm.declare_entry("Scour metrics",
+                        "false",
+                        Patterns::Bool(),
+                        "Also the scour and deposition relative to the profile of `Scour "
+                        "reference time`, in statistics.csv: scour_depth_max (m: the largest "
+                        "h_b,ref - h_b over the columns), scour_x_max (its column's centre x), "
+                        "deposition_height_max and deposition_x_max (the largest h_b - "
+                        "h_b,ref), eroded_volume and deposited_volume (m^3 of grains: the sums "
+                        "over the columns of the grain volume each lost, or gained, since the "
+                        "reference; a grain belongs to the column of its centre).");
+      prm.declare_entry("Scour reference time",
+                        "0",
+                        Patterns::Double(0.),
+                        "With `Scour metrics`: the first profile computed at or after this "
+                        "time (s) is the reference (the initial bed at 0); the metrics are 0 "
+                        "before it.");
       prm.declare_entry("Average over y",
                         "false",
                         Patterns::Bool(),
@@ -106,6 +122,8 @@ namespace vofdem
       bins_in_window = prm.get_integer("Bins per window");
       threshold      = prm.get_double("Solid fraction threshold");
       average_over_y = dim == 3 && prm.get_bool("Average over y");
+      scour_metrics  = prm.get_bool("Scour metrics");
+      reference_time = prm.get_double("Scour reference time");
       prm.leave_subsection();
       check_input(threshold > 0 && threshold < 1,
                   "`Solid fraction threshold` in `subsection Postprocess / subsection Bed "
@@ -139,6 +157,15 @@ namespace vofdem
       statistics.add("bed_profile_mean", mean);
       statistics.add("bed_profile_min", minimum);
       statistics.add("bed_profile_max", maximum);
+      if (scour_metrics)
+        {
+          statistics.add("scour_depth_max", scour[0]);
+          statistics.add("scour_x_max", scour[1]);
+          statistics.add("deposition_height_max", scour[2]);
+          statistics.add("deposition_x_max", scour[3]);
+          statistics.add("eroded_volume", scour[4]);
+          statistics.add("deposited_volume", scour[5]);
+        }
     }
 
     std::string
@@ -146,6 +173,15 @@ namespace vofdem
     {
       std::ostringstream out;
       out << std::hexfloat << mean << ' ' << minimum << ' ' << maximum;
+      if (scour_metrics)
+        {
+          // the metrics, then the reference (its columns' heights and grain volumes)
+          std::vector<double> state(scour.begin(), scour.end());
+          state.push_back(have_reference ? reference_height.size() : -1.);
+          state.insert(state.end(), reference_height.begin(), reference_height.end());
+          state.insert(state.end(), reference_volume.begin(), reference_volume.end());
+          out << ' ' << save_numbers(state);
+        }
       return out.str();
     }
 
@@ -158,6 +194,27 @@ namespace vofdem
       mean    = std::strtod(a.c_str(), nullptr); // (hexfloat)
       minimum = std::strtod(b.c_str(), nullptr);
       maximum = std::strtod(c.c_str(), nullptr);
+      if (!scour_metrics)
+        return;
+      std::string rest;
+      std::getline(in, rest);
+      const std::vector<double> v = load_numbers(rest);
+      AssertThrow(v.size() >= scour.size() + 1,
+                  ExcMessage("The checkpoint's bed profile has no scour reference: it was "
+                             "written without `Scour metrics`; restart with it off, or "
+                             "start the run again."));
+      std::copy(v.begin(), v.begin() + scour.size(), scour.begin());
+      const double n = v[scour.size()];
+      have_reference = n >= 0;
+      if (have_reference)
+        {
+          const auto first = v.begin() + scour.size() + 1;
+          const auto size  = static_cast<std::size_t>(n);
+          AssertThrow(v.size() == scour.size() + 1 + 2 * size,
+                      ExcMessage("The checkpoint's scour reference is damaged."));
+          reference_height.assign(first, first + size);
+          reference_volume.assign(first + size, first + 2 * size);
+        }
     }
 
     std::vector<std::string>
@@ -183,6 +240,8 @@ namespace vofdem
     unsigned int bins_in_window = 8;
     double       threshold      = 0.3;
     bool         average_over_y = false;
+    bool         scour_metrics  = false;
+    double       reference_time = 0;
 
     CsvFile file;
 
@@ -192,6 +251,13 @@ namespace vofdem
     std::vector<double>   bin_volume;
     GridSums              sums{0};
     double                mean = 0, minimum = 0, maximum = 0;
+
+    /** The reference profile of the scour metrics: each column's height and grain volume. */
+    bool                  have_reference = false;
+    std::vector<double>   reference_height, reference_volume;
+    /** scour_depth_max, scour_x_max, deposition_height_max, deposition_x_max,
+        eroded_volume, deposited_volume */
+    std::array<double, 6> scour{};
   };
 
 
@@ -344,6 +410,47 @@ namespace vofdem
         maximum = std::max(maximum, h);
       }
     mean = total / n_total;
+
+    if (scour_metrics)
+      {
+        // each column's grain volume (the sums are the same on every rank after reduce)
+        std::vector<double> volume(n_total, 0.);
+        for (unsigned int c = 0; c < n_total; ++c)
+          for (long long j = 0; j < n_bins; ++j)
+            volume[c] += sums.value(c * n_bins + j);
+        if (!have_reference && context.time.time >= reference_time * (1 - 1e-12))
+          {
+            reference_height = heights;
+            reference_volume = volume;
+            have_reference   = true;
+          }
+        scour.fill(0.);
+        if (have_reference)
+          {
+            AssertThrow(reference_height.size() == n_total,
+                        ExcMessage("The bed profile's columns changed since the scour reference."));
+            const auto x_of = [&](const unsigned int c) {
+              return lower[0] + (c % n_columns[0] + 0.5) * column_size[0];
+            };
+            scour[1] = scour[3] = x_of(0);
+            for (unsigned int c = 0; c < n_total; ++c)
+              {
+                const double change = heights[c] - reference_height[c];
+                if (-change > scour[0])
+                  {
+                    scour[0] = -change;
+                    scour[1] = x_of(c);
+                  }
+                if (change > scour[2])
+                  {
+                    scour[2] = change;
+                    scour[3] = x_of(c);
+                  }
+                const double gained = volume[c] - reference_volume[c];
+                (gained < 0 ? scour[4] : scour[5]) += std::abs(gained);
+              }
+          }
+      }
 
     if (Utilities::MPI::this_mpi_process(context.mpi_communicator) == 0)
       {
