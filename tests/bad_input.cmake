@@ -114,3 +114,9 @@ vofdem_error_test(bad_input/statistics_interval_zero PRM bad_input/statistics_in
 vofdem_error_test(bad_input/bedload_not_periodic PRM bad_input/bedload_not_periodic.prm MESSAGE "`Flow boundary` in `subsection Postprocess / subsection Bedload` ('ymax') must be one side of a pair of `Periodic boundaries`")
 vofdem_error_test(bad_input/bedload_without_boundary PRM bad_input/bedload_without_boundary.prm MESSAGE "The `bedload` postprocessor needs `Flow boundary`")
 vofdem_error_test(bad_input/bedload_without_grains PRM bad_input/bedload_without_grains.prm MESSAGE "The `bedload` postprocessor in `List` of `subsection Postprocess` needs grains")
+# The scene files themselves: an include cycle (it crashed in deal.II's recursion), an include
+# of a directory and an empty scene (both ran the defaults).
+vofdem_error_test(bad_input/include_self PRM bad_input/include_self.prm MESSAGE "The scene's `include`s form a cycle" "include_self.prm' again")
+vofdem_error_test(bad_input/include_cycle PRM bad_input/include_cycle_a.prm MESSAGE "The scene's `include`s form a cycle" "include_cycle_b.prm' includes")
+vofdem_error_test(bad_input/include_directory PRM bad_input/include_directory.prm MESSAGE "is not a file (a directory?)")
+vofdem_error_test(bad_input/empty_scene PRM bad_input/empty_scene.prm MESSAGE "sets nothing (it is empty or all comments)")

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -158,6 +159,62 @@ namespace vofdem
 
 
 
+    /**
+     * Before deal.II reads a scene: each file of the scene and of its `include`s (found as
+     * deal.II finds them: relative to the working directory) must be a regular file, no file
+     * may include itself through a chain (deal.II would recurse until the stack ends), and
+     * the scene must set something (an empty file would run every default).
+     */
+    void
+    check_scene_files(const std::string &filename, std::vector<std::string> &chain, bool &any)
+    {
+      std::error_code ec;
+      const auto      status = std::filesystem::status(filename, ec);
+      const std::string where =
+        chain.empty() ? "" : " (included from '" + chain.back() + "')";
+      check_input(std::filesystem::exists(status),
+                  "Cannot open the scene file '" + filename + "'" + where + ".");
+      check_input(std::filesystem::is_regular_file(status),
+                  "The scene file '" + filename + "'" + where +
+                    " is not a file (a directory?): `include` and the command line take a "
+                    "prm file.");
+      const std::string key = std::filesystem::weakly_canonical(filename, ec).string();
+      for (std::size_t k = 0; k < chain.size(); ++k)
+        if (std::filesystem::weakly_canonical(chain[k], ec).string() == key)
+          {
+            std::string cycle;
+            for (std::size_t m = k; m < chain.size(); ++m)
+              cycle += "'" + chain[m] + "' includes ";
+            throw InputError("The scene's `include`s form a cycle: " + cycle + "'" + filename +
+                             "' again. Remove the `include` that closes it.");
+          }
+      std::ifstream file(filename);
+      check_input(static_cast<bool>(file), "Cannot open the scene file '" + filename + "'" + where + ".");
+      chain.push_back(filename);
+      std::string line;
+      while (std::getline(file, line))
+        {
+          const auto hash = line.find('#');
+          if (hash != std::string::npos)
+            line.erase(hash);
+          const auto first = line.find_first_not_of(" \t\r");
+          if (first == std::string::npos)
+            continue;
+          line.erase(0, first);
+          line.erase(line.find_last_not_of(" \t\r") + 1);
+          any = true;
+          if (line.rfind("include ", 0) == 0 || line.rfind("INCLUDE ", 0) == 0)
+            {
+              std::string included = line.substr(8);
+              included.erase(0, included.find_first_not_of(" \t"));
+              check_scene_files(included, chain, any);
+            }
+        }
+      chain.pop_back();
+    }
+
+
+
     /** Parse with deal.II and turn its exceptions into a one-line InputError. */
     void
     parse(ParameterHandler &prm, const std::string &filename, const bool skip_undefined)
@@ -220,8 +277,13 @@ namespace vofdem
   read_scene(const std::string &filename)
   {
     {
-      std::ifstream file(filename);
-      check_input(static_cast<bool>(file), "Cannot open the scene file '" + filename + "'.");
+      std::vector<std::string> chain;
+      bool                     any = false;
+      check_scene_files(filename, chain, any);
+      check_input(any,
+                  "The scene file '" + filename +
+                    "' sets nothing (it is empty or all comments): a scene sets at least "
+                    "`Dimension` or includes another scene; see prm/ for examples.");
     }
 
     // Pass 0: the dimension, which the defaults of later entries depend on.
