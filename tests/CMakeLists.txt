@@ -191,8 +191,11 @@ endfunction()
 # against that file, within TOLERANCES (strict by default, as vofdem_scene_test) and
 # COLUMN_TOLERANCES.
 function(vofdem_reference_test NAME)
-  cmake_parse_arguments(T "" "PRM;RANKS;CHECKS;LABEL;EXPECTED;TOLERANCES;COLUMN_TOLERANCES;IGNORE;EVERY;FILE_TOLERANCES" "FILES" ${ARGN})
+  cmake_parse_arguments(T "" "PRM;RANKS;CHECKS;LABEL;EXPECTED;TOLERANCES;COLUMN_TOLERANCES;IGNORE;EVERY;FILE_TOLERANCES" "FILES;TOUCH" ${ARGN})
   _vofdem_output_files(_files ${T_FILES})
+  foreach(_t ${T_TOUCH})
+    list(APPEND _files "--touch=${_t}")
+  endforeach()
   if(T_FILE_TOLERANCES)
     list(APPEND _files "--file-tolerances=${T_FILE_TOLERANCES}")
   endif()

@@ -12,7 +12,11 @@ vofdem_error_test(bad_input/duplicate_boundary_name PRM bad_input/duplicate_boun
 vofdem_error_test(bad_input/insertion_outside_mesh PRM bad_input/insertion_outside_mesh.prm MESSAGE "1 of the 2 insertion points" "outside the mesh" )
 vofdem_error_test(bad_input/missing_mesh_file PRM bad_input/missing_mesh_file.prm MESSAGE "no-such-mesh.msh" "`File name`" )
 vofdem_error_test(bad_input/misspelled_entry PRM bad_input/misspelled_entry.prm MESSAGE "Directroy" "Line <4>" "Did you mean `Directory` in `subsection Output`?" )
-vofdem_error_test(bad_input/output_folder_holds_a_run PRM bad_input/output_folder_holds_a_run.prm MESSAGE "already holds a run" "`Overwrite = true`" TOUCH output/statistics.csv)
+vofdem_error_test(bad_input/output_folder_holds_a_run PRM bad_input/output_folder_holds_a_run.prm MESSAGE "already holds a run (statistics.csv)" "`Overwrite = true`" TOUCH "output/statistics.csv=step,time\\n0,0\\n")
+# A folder with checkpoints but no statistics is a run too (it was overwritten); a
+# statistics.csv with its header only (a run that failed before its first row) is not
+# (it blocked the rerun): test scenes/rerun_after_failed_start.
+vofdem_error_test(bad_input/output_folder_holds_checkpoints PRM bad_input/output_folder_holds_a_run.prm MESSAGE "already holds a run (checkpoints)" TOUCH output/checkpoint.last)
 vofdem_error_test(bad_input/particle_crosses_wall PRM bad_input/particle_crosses_wall.prm MESSAGE "crossed the wall boundary 'xmin'" "At step" EXIT_CODE 2)
 vofdem_error_test(bad_input/resume_without_checkpoint PRM bad_input/resume_without_checkpoint.prm MESSAGE "`Resume = true`" "no complete checkpoint" )
 vofdem_error_test(bad_input/time_step_not_a_number PRM bad_input/time_step_not_a_number.prm MESSAGE "Time step" "fast" )

@@ -25,6 +25,10 @@ vofdem_unit_test(lift_models)
 vofdem_scene_test(scenes/default PRM scenes/default.prm OUTPUT scenes/default.output)
 # 1 and 2 ranks: every column the same to the printed digits but `scalar_field_error`, the
 # round-off of the integral of 1 (2.2e-16, measured 7.4e-3 apart: the sums' order differs).
+# A run that failed before its first row leaves statistics.csv with its header only: the
+# rerun uses the folder (it was refused as "already holds a run") and writes its rows.
+vofdem_reference_test(scenes/rerun_after_failed_start PRM bad_input/valid.prm
+  CHECKS "step=1:0,time=0.1:1e-14" TOUCH "output/statistics.csv=step,time,dt\\n")
 vofdem_compare_test(scenes/default_np1_np2 PRM scenes/default.prm RANKS_A 1 RANKS_B 2
   IGNORE "wall_time,cells,dofs" COLUMN_TOLERANCES "scalar_field_error:-r 0.05")
 # Measured: the same text on 1 and 2 ranks (default strict tolerances).

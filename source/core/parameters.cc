@@ -86,7 +86,7 @@ namespace vofdem
     prm.declare_entry("Overwrite",
                       "false",
                       Bool(),
-                      "If the folder already holds a run (statistics.csv), "
+                      "If the folder already holds a run (statistics.csv with rows, or checkpoints), "
                       "`false` stops before any work; `true` replaces that run's "
                       "files.");
     prm.declare_entry("Format",

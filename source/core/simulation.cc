@@ -190,6 +190,38 @@ namespace vofdem
 
 
 
+  namespace
+  {
+    /**
+     * What of a run the folder holds ("" if nothing): a statistics.csv with a row of
+     * numbers, a checkpoint. (A statistics.csv with its header only is what a run that
+     * failed before its first row leaves: it holds nothing, and a rerun may use the folder.)
+     */
+    std::string
+    run_in_folder(const fs::path &dir)
+    {
+      std::error_code error;
+      std::string     held;
+      {
+        std::ifstream statistics(dir / "statistics.csv");
+        std::string   header, row;
+        if (statistics && std::getline(statistics, header) && std::getline(statistics, row) &&
+            row.find_first_not_of(" \t\r") != std::string::npos)
+          held = "statistics.csv";
+      }
+      bool checkpoint = fs::exists(dir / "checkpoint.last", error);
+      if (!checkpoint && fs::is_directory(dir, error))
+        for (const auto &entry : fs::directory_iterator(dir, error))
+          if (entry.path().filename().string().rfind("checkpoint-", 0) == 0)
+            checkpoint = true;
+      if (checkpoint)
+        held += std::string(held.empty() ? "" : ", ") + "checkpoints";
+      return held;
+    }
+  } // namespace
+
+
+
   template <int dim>
   void
   Simulation<dim>::prepare_output_directory()
@@ -211,12 +243,12 @@ namespace vofdem
                           "the run to continue.";
               }
           }
-        else if (fs::exists(dir / "statistics.csv") && !output.overwrite)
+        else if (const std::string held = run_in_folder(dir); !held.empty() && !output.overwrite)
           {
             ok      = 0;
-            problem = "The output folder '" + dir.string() +
-                      "' already holds a run (statistics.csv). Choose another `Directory` in "
-                      "`subsection Output`, or set `Overwrite = true` there to replace it.";
+            problem = "The output folder '" + dir.string() + "' already holds a run (" + held +
+                      "). Choose another `Directory` in `subsection Output`, or set "
+                      "`Overwrite = true` there to replace it.";
           }
         else
           {

@@ -217,7 +217,7 @@ def main():
     p.add_argument("--file", action="append", default=[],
                    help="files that must exist in the work folder afterwards (error tests)")
     p.add_argument("--touch", action="append", default=[],
-                   help="files to create in the work folder first (error tests)")
+                   help="files to create in the work folder first: NAME or NAME=CONTENT")
     p.add_argument("--output-file", action="append", default=[],
                    help="NAME=EXPECTED (run, reference) or NAME (compare, restart): an output "
                         "file to compare too")
@@ -227,6 +227,13 @@ def main():
     ignore = set(args.ignore.split(",")) | {"wall_time"}
     fresh(args.workdir)
     w = args.workdir
+    # files to create first: NAME (empty) or NAME=CONTENT (\n for a line break)
+    for item in args.touch:
+        name, _, content = item.partition("=")
+        path = os.path.join(w, name)
+        os.makedirs(os.path.dirname(path) or w, exist_ok=True)
+        with open(path, "w") as f:
+            f.write(content.replace("\\n", "\n"))
 
     if args.mode == "run":
         scene = os.path.join(w, "scene.prm")
@@ -480,10 +487,6 @@ def main():
         scene = os.path.join(w, "scene.prm")
         # The scene is used as it is (its own Output folder, relative to workdir).
         shutil.copy(args.prm, scene)
-        for name in args.touch:
-            path = os.path.join(w, name)
-            os.makedirs(os.path.dirname(path) or w, exist_ok=True)
-            open(path, "w").close()
         proc = run_vofdem(args, w, scene, args.ranks, args.timeout)
         ok = True
         if proc.returncode != args.exit_code:
