@@ -124,3 +124,9 @@ vofdem_error_test(bad_input/include_self PRM bad_input/include_self.prm MESSAGE 
 vofdem_error_test(bad_input/include_cycle PRM bad_input/include_cycle_a.prm MESSAGE "The scene's `include`s form a cycle" "include_cycle_b.prm' includes")
 vofdem_error_test(bad_input/include_directory PRM bad_input/include_directory.prm MESSAGE "is not a file (a directory?)")
 vofdem_error_test(bad_input/empty_scene PRM bad_input/empty_scene.prm MESSAGE "sets nothing (it is empty or all comments)")
+# Bed files (`Method = file`) with a defect, on 1 and 2 ranks (rank 0 reads; every rank stops):
+# truncated (fewer Atoms than the header says), a non-numeric velocity, a grain id twice.
+vofdem_error_test(bad_input/bed_file_truncated PRM bad_input/bed_file_truncated.prm MESSAGE "says 3 atoms in its header but has 2 Atoms lines: is it truncated?")
+vofdem_error_test(bad_input/bed_file_truncated_np2 PRM bad_input/bed_file_truncated.prm RANKS 2 MESSAGE "says 3 atoms in its header but has 2 Atoms lines")
+vofdem_error_test(bad_input/bed_file_bad_velocity PRM bad_input/bed_file_bad_velocity.prm MESSAGE "has a Velocities line that is not `id vx vy vz [wx wy wz]` (numbers): '2 0.5 fast 0 0 0 0'")
+vofdem_error_test(bad_input/bed_file_duplicate_id PRM bad_input/bed_file_duplicate_id.prm MESSAGE "has two Atoms lines for the grain id 2")

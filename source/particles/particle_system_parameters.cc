@@ -12,6 +12,7 @@
 #include <vofdem/particles/particle_system.h>
 
 #include "particle_system_section.h"
+#include <cmath>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -216,12 +217,17 @@ namespace vofdem
         check_input(static_cast<bool>(in),
                     "`File name` in `" + where + "`: cannot open '" + file_name + "'.");
         // Rank 0 reads; the per-grain data go to every rank (the owners fill
-        // them in after insertion).
+        // them in after insertion). A defect of the file stops every rank.
+        std::string problem;
         if (Utilities::MPI::this_mpi_process(context.mpi_communicator) == 0)
+          try
           {
+            const std::string in_file = "`File name` in `" + where + "`: '" + file_name + "'";
             std::string                                    line, section;
             std::map<unsigned long, std::array<double, 7>> grains; // d x y z vx vy vz
             std::map<unsigned long, int>                   types;
+            long long                                      header_atoms = -1;
+            unsigned int                                   n_velocities = 0;
             while (std::getline(in, line))
               {
                 const std::string text = trim(line);
@@ -232,36 +238,65 @@ namespace vofdem
                     section = word;
                     continue;
                   }
-                if (text.empty() || section.empty())
+                if (text.empty() || text[0] == '#')
                   continue;
                 std::istringstream fields(text);
-                unsigned long      id;
+                if (section.empty())
+                  {
+                    // the header: "N atoms" is the count the Atoms section must have
+                    long long   n;
+                    std::string what;
+                    if ((fields >> n >> what) && what == "atoms")
+                      header_atoms = n;
+                    continue;
+                  }
+                unsigned long id;
                 if (section == "Atoms")
                   {
                     int                   type;
                     double                density_in_file;
                     std::array<double, 7> g{};
-                    if (!(fields >> id >> type >> g[0] >> density_in_file >> g[1] >> g[2] >> g[3]))
-                      throw InputError("`File name` in `" + where + "`: '" + file_name +
-                                       "' has an Atoms line that is not `id type diameter "
-                                       "density x y z`: '" +
+                    if (!(fields >> id >> type >> g[0] >> density_in_file >> g[1] >> g[2] >> g[3]) ||
+                        !std::isfinite(g[0]) || !std::isfinite(g[1]) || !std::isfinite(g[2]) ||
+                        !std::isfinite(g[3]))
+                      throw InputError(in_file +
+                                       " has an Atoms line that is not `id type diameter "
+                                       "density x y z` (numbers): '" +
                                        text + "'.");
+                    check_input(grains.count(id) == 0,
+                                in_file + " has two Atoms lines for the grain id " +
+                                  std::to_string(id) + ".");
                     grains[id] = g;
                     types[id]  = type;
                   }
                 else
                   {
                     double vx, vy, vz;
-                    if ((fields >> id >> vx >> vy >> vz) && grains.count(id))
-                      {
-                        grains[id][4] = vx;
-                        grains[id][5] = vy;
-                        grains[id][6] = vz;
-                      }
+                    if (!(fields >> id >> vx >> vy >> vz) || !std::isfinite(vx) ||
+                        !std::isfinite(vy) || !std::isfinite(vz))
+                      throw InputError(in_file +
+                                       " has a Velocities line that is not `id vx vy vz "
+                                       "[wx wy wz]` (numbers): '" +
+                                       text + "'.");
+                    check_input(grains.count(id) == 1,
+                                in_file + " has a Velocities line for the grain id " +
+                                  std::to_string(id) +
+                                  ", which has no Atoms line before it.");
+                    grains[id][4] = vx;
+                    grains[id][5] = vy;
+                    grains[id][6] = vz;
+                    ++n_velocities;
                   }
               }
-            check_input(!grains.empty(),
-                        "`File name` in `" + where + "`: '" + file_name + "' has no Atoms.");
+            check_input(!grains.empty(), in_file + " has no Atoms.");
+            check_input(header_atoms < 0 || static_cast<long long>(grains.size()) == header_atoms,
+                        in_file + " says " + std::to_string(header_atoms) +
+                          " atoms in its header but has " + std::to_string(grains.size()) +
+                          " Atoms lines: is it truncated?");
+            check_input(n_velocities == 0 || n_velocities == grains.size(),
+                        in_file + " has " + std::to_string(n_velocities) +
+                          " Velocities lines for " + std::to_string(grains.size()) +
+                          " Atoms: is it truncated?");
             for (const auto &[id, g] : grains)
               {
                 Point<dim> p;
@@ -274,6 +309,12 @@ namespace vofdem
                   insertion_velocities.push_back(g[4 + d]);
               }
           }
+          catch (const InputError &e)
+            {
+              problem = e.what();
+            }
+        problem = Utilities::MPI::broadcast(context.mpi_communicator, problem, 0);
+        check_input(problem.empty(), problem);
         insertion_diameters =
           Utilities::MPI::broadcast(context.mpi_communicator, insertion_diameters, 0);
         insertion_velocities =
