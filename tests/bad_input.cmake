@@ -130,3 +130,7 @@ vofdem_error_test(bad_input/bed_file_truncated PRM bad_input/bed_file_truncated.
 vofdem_error_test(bad_input/bed_file_truncated_np2 PRM bad_input/bed_file_truncated.prm RANKS 2 MESSAGE "says 3 atoms in its header but has 2 Atoms lines")
 vofdem_error_test(bad_input/bed_file_bad_velocity PRM bad_input/bed_file_bad_velocity.prm MESSAGE "has a Velocities line that is not `id vx vy vz [wx wy wz]` (numbers): '2 0.5 fast 0 0 0 0'")
 vofdem_error_test(bad_input/bed_file_duplicate_id PRM bad_input/bed_file_duplicate_id.prm MESSAGE "has two Atoms lines for the grain id 2")
+# A mesh that cannot fit in memory: an estimate and an error before the refinement (it ended in
+# bad_alloc and MPI_Abort), on 1 and 2 ranks.
+vofdem_error_test(bad_input/mesh_too_large PRM bad_input/mesh_too_large.prm MESSAGE "`Initial global refinement` = 12 in `subsection Mesh` makes 6.87e+10 cells" "refine only where needed")
+vofdem_error_test(bad_input/mesh_too_large_np2 PRM bad_input/mesh_too_large.prm RANKS 2 MESSAGE "makes 6.87e+10 cells")
