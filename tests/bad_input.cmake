@@ -134,3 +134,6 @@ vofdem_error_test(bad_input/bed_file_duplicate_id PRM bad_input/bed_file_duplica
 # bad_alloc and MPI_Abort), on 1 and 2 ranks.
 vofdem_error_test(bad_input/mesh_too_large PRM bad_input/mesh_too_large.prm MESSAGE "`Initial global refinement` = 12 in `subsection Mesh` makes 6.87e+10 cells" "refine only where needed")
 vofdem_error_test(bad_input/mesh_too_large_np2 PRM bad_input/mesh_too_large.prm RANKS 2 MESSAGE "makes 6.87e+10 cells")
+# A DEM run whose contacts are too stiff for its time step (the check bypassed by a low
+# `Characteristic velocity`) stops at the `Overlap limit` with the cause (exit code 2).
+vofdem_error_test(bad_input/dem_overlap_limit PRM bad_input/dem_overlap_limit.prm EXIT_CODE 2 MESSAGE "more than `Overlap limit` (25 %) in `subsection DEM`" "raise `Characteristic velocity` there to the grains' real impact speed")

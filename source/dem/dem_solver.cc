@@ -102,6 +102,7 @@ namespace vofdem
         d_min = std::min(d_min, particles.smallest_diameter());
         d_max = std::max(d_max, particles.largest_diameter());
       }
+    smallest_diameter = d_max > 0 ? d_min : 0;
     if (d_max > 0)
       {
         for (const auto &mp : pairs_table)
@@ -153,6 +154,27 @@ namespace vofdem
             << "`subsection Particles / subsection Insertion`): space them further apart, "
             << "lower `Jitter`, or keep them a radius away from the walls.";
     check_input(overlap <= 0.05 * d_min, message.str());
+  }
+
+
+
+  template <int dim>
+  void
+  DEMSolver<dim>::check_overlap(const double overlap) const
+  {
+    if (overlap_limit <= 0 || smallest_diameter <= 0 || overlap <= overlap_limit * smallest_diameter)
+      return;
+    std::ostringstream message;
+    message << "DEM: two grains, or a grain and a wall, overlap by " << overlap << " m, "
+            << 100 * overlap / smallest_diameter << " % of the smallest diameter, at step "
+            << context.time.step << " (t = " << context.time.time
+            << " s), more than `Overlap limit` (" << 100 * overlap_limit
+            << " %) in `subsection DEM`. The grains hit harder than the contacts were set "
+               "up for: raise `Characteristic velocity` there to the grains' real impact speed "
+               "(the linear law's stiffness and the time-step check come from it), or lower "
+               "`Time step` (`Contact time fraction`). The last good checkpoint, if any, is "
+               "kept.";
+    throw RunError(message.str());
   }
 
 

@@ -55,10 +55,22 @@ namespace vofdem
     }
     // The largest move over all ranks: known from the last statistics if they
     // predicted this step (the same operations as above, so the same bits).
+    // With it the largest overlap of the last forces, for the `Overlap limit` (one more
+    // number in the same reduction).
     if (predicted_move >= 0 && predicted_dt == dt)
-      max_move = std::sqrt(predicted_move);
+      {
+        max_move = std::sqrt(predicted_move);
+        check_overlap(predicted_overlap);
+      }
     else
-      max_move = std::sqrt(Utilities::MPI::max(max_move, context.mpi_communicator));
+      {
+        double local[2] = {max_move, max_overlap}, global[2];
+        Utilities::MPI::max(ArrayView<const double>(local, 2),
+                            context.mpi_communicator,
+                            ArrayView<double>(global, 2));
+        max_move = std::sqrt(global[0]);
+        check_overlap(global[1]);
+      }
     predicted_move = -1;
     if (particles.pour() > 0)
       needs_rebuild = true; // (the particle iterators are invalid now)

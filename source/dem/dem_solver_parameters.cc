@@ -116,6 +116,13 @@ namespace vofdem
                       Patterns::Bool(),
                       "A fixed bed: the grains do not move (no contacts, no integration, no "
                       "DEM sub-steps); the coupling still computes their fluid forces.");
+    prm.declare_entry("Overlap limit",
+                      "0.25",
+                      Patterns::Double(0.),
+                      "The run stops when two grains, or a grain and a wall, overlap by more "
+                      "than this fraction of the smallest grain diameter: contacts too stiff "
+                      "for the time step (the check of `Contact time fraction` passed with a "
+                      "`Characteristic velocity` below the real impact speed). 0: no limit.");
     prm.declare_entry("Skin",
                       "5e-4",
                       Patterns::Double(0.),
@@ -200,6 +207,7 @@ namespace vofdem
     time_step                 = get_positive(prm, "Time step", where);
     contact_fraction          = get_positive(prm, "Contact time fraction", where);
     skin                      = get_positive(prm, "Skin", where);
+    overlap_limit             = prm.get_double("Overlap limit");
     sleeping                  = prm.get_bool("Sleeping");
     sleep_velocity            = prm.get_double("Sleep velocity");
     sleep_force               = prm.get_double("Sleep force");

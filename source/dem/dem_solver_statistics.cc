@@ -109,7 +109,8 @@ namespace vofdem
     // (every rank takes the same decision: the same global value, or none)
     if (can_predict_move())
       {
-        predicted_move = sums.largest(first + 7);
+        predicted_move    = sums.largest(first + 7);
+        predicted_overlap = sums.largest(first + 6);
         predicted_dt   = dt_step;
       }
     else

@@ -245,6 +245,10 @@ namespace vofdem
     unsigned int added_mass       = dealii::numbers::invalid_unsigned_int;
     double       skin             = 5e-4;
     double       contact_fraction = 0.2;
+    /** `Overlap limit` (a fraction of d_min, 0: none) and the smallest diameter of the
+        grains inserted so far (m). */
+    double       overlap_limit    = 0.25;
+    double       smallest_diameter = 0;
     double       settle_energy    = 0; // J; 0: no settle stage
     double       settle_time      = 0;
     std::string  bed_file;
@@ -364,6 +368,11 @@ namespace vofdem
      * (a coupled scene, whose fluid forces and added mass change between the steps).
      */
     double predicted_move = -1;
+    /** The largest overlap over all ranks with predicted_move (the statistics' max_overlap). */
+    double predicted_overlap = 0;
+    /** Stop the run if `overlap` (m, over all ranks) exceeds `Overlap limit`. */
+    void
+    check_overlap(const double overlap) const;
     /** The step the prediction is for. */
     double predicted_dt = 0;
     /** Whether the statistics predict the next step's largest move (the same on all ranks). */
