@@ -136,4 +136,4 @@ vofdem_error_test(bad_input/mesh_too_large PRM bad_input/mesh_too_large.prm MESS
 vofdem_error_test(bad_input/mesh_too_large_np2 PRM bad_input/mesh_too_large.prm RANKS 2 MESSAGE "makes 6.87e+10 cells")
 # A DEM run whose contacts are too stiff for its time step (the check bypassed by a low
 # `Characteristic velocity`) stops at the `Overlap limit` with the cause (exit code 2).
-vofdem_error_test(bad_input/dem_overlap_limit PRM bad_input/dem_overlap_limit.prm EXIT_CODE 2 MESSAGE "more than `Overlap limit` (25 %) in `subsection DEM`" "raise `Characteristic velocity` there to the grains' real impact speed")
+vofdem_error_test(bad_input/dem_overlap_limit PRM bad_input/dem_overlap_limit.prm EXIT_CODE 2 MESSAGE "of grain 0 with the wall of boundary 'zmin' at (0.005, 0.005, " "more than `Overlap limit` (25 %) in `subsection DEM`" "raise `Characteristic velocity` there to the grains' real impact speed")

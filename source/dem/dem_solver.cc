@@ -18,6 +18,7 @@
 #include "dem_solver_tools.h"
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 
@@ -164,9 +165,52 @@ namespace vofdem
   {
     if (overlap_limit <= 0 || smallest_diameter <= 0 || overlap <= overlap_limit * smallest_diameter)
       return;
+    // Where: the rank that has the largest overlap finds its contact again (in the positions
+    // of the last forces) and describes it; rank 0 prints the first description.
+    std::string where;
+    if (max_overlap == overlap)
+      {
+        std::ostringstream out;
+        out << std::setprecision(6);
+        const auto grain = [&](const unsigned int i) {
+          out << " at (" << x_[i][0] << ", " << x_[i][1] << ", " << x_[i][2] << "), velocity "
+              << v_[i].norm() << " m/s";
+          if (fluid_force != numbers::invalid_unsigned_int)
+            out << ", fluid force " << slot(properties_of[i], fluid_force).norm() << " N (weight "
+                << m_[i] * gravity.norm() << " N)";
+        };
+        bool found = false;
+        for (const auto &p : pairs)
+          if (!found && p.image == 13 && r_[p.i] + r_[p.j] - (x_[p.j] - x_[p.i]).norm() == overlap)
+            {
+              out << " between grains " << p.id_i << " and " << p.id_j << "; grain " << p.id_i;
+              grain(p.i);
+              found = true;
+            }
+        for (const auto &c : wall_contacts)
+          {
+            Vector3 n;
+            if (!found && r_[c.grain] - walls[c.wall].distance(x_[c.grain], n) == overlap)
+              {
+                const auto name = context.boundaries.names.find(walls[c.wall].boundary);
+                out << " of grain " << c.id << " with the wall of boundary '"
+                    << (name != context.boundaries.names.end() ? name->second : "?") << "'";
+                grain(c.grain);
+                found = true;
+              }
+          }
+        where = found ? out.str() : " (a contact through a periodic boundary)";
+      }
+    for (const auto &text : Utilities::MPI::all_gather(context.mpi_communicator, where))
+      if (!text.empty())
+        {
+          where = text;
+          break;
+        }
     std::ostringstream message;
-    message << "DEM: two grains, or a grain and a wall, overlap by " << overlap << " m, "
-            << 100 * overlap / smallest_diameter << " % of the smallest diameter, at step "
+    message << "DEM: two grains, or a grain and a wall, overlap by " << overlap << " m ("
+            << 100 * overlap / smallest_diameter << " % of the smallest diameter)" << where
+            << ", at step "
             << context.time.step << " (t = " << context.time.time
             << " s), more than `Overlap limit` (" << 100 * overlap_limit
             << " %) in `subsection DEM`. The grains hit harder than the contacts were set "
