@@ -175,7 +175,7 @@ namespace vofdem
         const auto grain = [&](const unsigned int i) {
           out << " at (" << x_[i][0] << ", " << x_[i][1] << ", " << x_[i][2] << "), velocity "
               << v_[i].norm() << " m/s";
-          if (fluid_force != numbers::invalid_unsigned_int)
+          if (fluid_force != numbers::invalid_unsigned_int && i < n_local) // (not of ghosts)
             out << ", fluid force " << slot(properties_of[i], fluid_force).norm() << " N (weight "
                 << m_[i] * gravity.norm() << " N)";
         };
@@ -185,6 +185,8 @@ namespace vofdem
             {
               out << " between grains " << p.id_i << " and " << p.id_j << "; grain " << p.id_i;
               grain(p.i);
+              out << "; grain " << p.id_j;
+              grain(p.j);
               found = true;
             }
         for (const auto &c : wall_contacts)
