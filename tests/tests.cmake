@@ -385,12 +385,13 @@ vofdem_reference_test(coupling/chepil_lift PRM scenes/coupling_chepil_lift.prm
 vofdem_reference_test(coupling/chepil_lift_band PRM scenes/coupling_chepil_lift_band.prm
   CHECKS "bed_surface_grains=0:0,total_lift_force<=0,total_drag_force=7.3175565624969e-05:1e-12")
 # Three phases: the grain under a free surface (in water) has the lift, 0.85 of its drag
-# (measured 0.85 x 7.31761249260015e-05 to 1e-15; the drag 5e-6 from the one-phase scene's);
+# along the bed (6e-11 below 0.85 x the whole drag 7.31761249260015e-05: the flow's small
+# vertical part; the drag 5e-6 from the one-phase scene's);
 # above it (in air, here as viscous as the water) none, though it feels the air's drag.
 vofdem_reference_test(coupling/chepil_lift_water PRM scenes/coupling_chepil_lift_water.prm
-  CHECKS "bed_surface_grains=1:0,total_lift_force=6.21992307812237e-05:1e-4,total_drag_force=7.3175565624969e-05:1e-4,total_lift_force=6.21997061871013e-05:1e-12,total_drag_force=7.31761249260015e-05:1e-12")
+  CHECKS "bed_surface_grains=1:0,total_lift_force=6.21992307812237e-05:1e-4,total_drag_force=7.3175565624969e-05:1e-4,total_lift_force=6.21997061835e-05:1e-11,total_drag_force=7.31761249260015e-05:1e-12")
 vofdem_reference_test(coupling/chepil_lift_water_np2 PRM scenes/coupling_chepil_lift_water.prm RANKS 2
-  CHECKS "bed_surface_grains=1:0,total_lift_force=6.21997061871013e-05:1e-10,total_drag_force=7.31761249260015e-05:1e-10")
+  CHECKS "bed_surface_grains=1:0,total_lift_force=6.21997061835e-05:1e-10,total_drag_force=7.31761249260015e-05:1e-10")
 vofdem_reference_test(coupling/chepil_lift_air PRM scenes/coupling_chepil_lift_air.prm
   CHECKS "bed_surface_grains=0:0,total_lift_force<=0,total_drag_force=7.3175565624969e-05:1e-3,total_drag_force=7.31553076599675e-05:1e-12")
 # zanke lift with Zanke's drag fluctuation and the saffman-mei shear lift: the formulas are
@@ -401,13 +402,15 @@ vofdem_reference_test(coupling/chepil_lift_air PRM scenes/coupling_chepil_lift_a
 vofdem_reference_test(coupling/zanke_lift PRM scenes/coupling_zanke_lift.prm
   CHECKS "total_shear_lift_force=3.82768e-7:0.08,total_shear_lift_force=3.56121199350063e-07:1e-12,total_lift_force=2.05550149901116e-09:1e-12,total_drag_force=7.16492441551759e-05:1e-12")
 # Newton's third law with the lifts: the settling sphere (two-way) for 20 steps with Zanke's
-# fluctuation, Zanke's lift (Prefactor 2.5) and the shear lift; the fluid feels minus drag and
-# lifts: momentum_balance_error <= 1e-14 on every row (measured at most 4.1e-15), and on 2
-# ranks the same velocity (n depends on the grain's id and the step only).
+# fluctuation, Zanke's lift (Prefactor 2.5) and the shear lift, the grain launched sideways
+# at 0.05 m/s (the bed lifts take the drag along the bed: total_lift_force 3.8e-5 N at first,
+# a third of the weight); the fluid feels minus drag and lifts: momentum_balance_error
+# <= 1e-14 on every row (measured at most 4.1e-15), and on 2 ranks the same velocity (n
+# depends on the grain's id and the step only).
 vofdem_reference_test(coupling/lift_third_law PRM scenes/coupling_lift_third_law.prm
-  CHECKS "momentum_balance_error<=1e-14,mean_particle_velocity_z=-0.0373042612635631:1e-12")
+  CHECKS "momentum_balance_error<=1e-14,mean_particle_velocity_z=-0.0137535732643622:1e-12")
 vofdem_reference_test(coupling/lift_third_law_np2 PRM scenes/coupling_lift_third_law.prm RANKS 2
-  CHECKS "momentum_balance_error<=1e-14,mean_particle_velocity_z=-0.0373042612635631:1e-10")
+  CHECKS "momentum_balance_error<=1e-14,mean_particle_velocity_z=-0.0137535732643622:1e-10")
 # A restart repeats the run bit for bit: n depends on the step number, which the checkpoint
 # keeps; the lifts' reaction is spread again from the grains' reaction_force slot.
 vofdem_restart_test(coupling/lift_restart PRM scenes/coupling_lift_restart.prm RANKS 1 SPLIT_STEP 10)

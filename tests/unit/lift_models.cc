@@ -1,7 +1,8 @@
 // The lift models of source/coupling/forces/ on a hand-made batch of three grains (3D),
 // created by name from their registries as the coupling does: `chepil` (seed eq. 12),
 // `zanke` (eq. 13) with the n and u'_rms/u* of include/vofdem/coupling/zanke.h, and
-// `saffman-mei`; each force against the formula evaluated here by hand, to 1e-14 relative.
+// `saffman-mei`; each force against the formula evaluated here by hand, to 1e-14 relative
+// (|F_D| of the bed lifts from the relative velocity along the bed, normal to e).
 // Grain 0 lies on a bed (grad alpha_f along +z), grain 1 inside a uniform bed (the direction
 // falls back to -g/|g|), grain 2 is not at the bed surface (no bed lift).
 #include <deal.II/base/parameter_handler.h>
@@ -104,13 +105,31 @@ main()
   prm.leave_subsection();
 
   const Tensor<1, 3> e0 = grad_alpha[0] / grad_alpha[0].norm(), e1({0, 0, 1});
-  const double       D0 = gamma[0] * (uf[0] - up[0]).norm(), D1 = gamma[1] * (uf[1] - up[1]).norm();
+  // |F_D| of the lifts: the drag of the relative velocity along the bed (normal to e)
+  const auto along_bed = [](const Tensor<1, 3> &u, const Tensor<1, 3> &e) {
+    return (u - (u * e) * e).norm();
+  };
+  const double D0 = gamma[0] * along_bed(uf[0] - up[0], e0),
+               D1 = gamma[1] * along_bed(uf[1] - up[1], e1);
   char               name[64];
 
   chepil->compute(fluid, b);
   check("chepil, grain on the bed", force[0], 0.85 * D0 * e0);
   check("chepil, grain in a uniform bed", force[1], 0.85 * D1 * e1);
   check("chepil, grain off the surface", force[2], Tensor<1, 3>());
+  {
+    // grain 0 moving along e relative to the fluid (lifted off): no lift from that motion
+    const Tensor<1, 3> saved = up[0];
+    up[0]                    = uf[0] + 0.5 * e0;
+    chepil->compute(fluid, b);
+    // (round-off of uf + 0.5 e - uf: at most 1e-15 of the drag 0.5 gamma of that motion)
+    const bool good = force[0].norm() <= 1e-15 * 0.5 * gamma[0];
+    std::printf("%-34s |F_L| below 1e-15 of the drag of that motion %s\n",
+                "chepil, grain moving along e",
+                good ? "ok" : "FAILED");
+    ok    = ok && good;
+    up[0] = saved;
+  }
 
   zanke->compute(fluid, b);
   std::printf("zanke: n = %.10f, %.10f; u'_rms/u* = %.10f, %.10f\n", rn[0], rn[1], rms[0], rms[1]);

@@ -234,6 +234,23 @@ namespace vofdem
     return gn > 0 ? -gravity / gn : dealii::Tensor<1, dim>();
   }
 
+  /**
+   * |F_D| of the bed's lifts (seed eqs. 12-13): gamma |u_r - (u_r . e) e|, the drag of the
+   * relative velocity u_r = u_f - u_p along the bed (normal to the lift's direction e). The
+   * lifts are measured on bed grains in a flow along the bed; a grain's own motion along e
+   * (lifted off, or falling back) must not add to them: with the whole |u_r| the lift, a
+   * multiple of the drag that opposes the motion it causes, grew with that motion (a grain
+   * at 63 m/s after 2.5 s in prm/bedload.prm on 3 mm cells, doc/models.md).
+   */
+  template <int dim>
+  inline double
+  bed_parallel_drag(const double                  drag_coefficient,
+                    const dealii::Tensor<1, dim> &relative_velocity,
+                    const dealii::Tensor<1, dim> &e)
+  {
+    return drag_coefficient * (relative_velocity - (relative_velocity * e) * e).norm();
+  }
+
   template <int dim>
   using DragModelRegistry = Registry<DragModel<dim>>;
   template <int dim>

@@ -51,10 +51,11 @@ namespace vofdem
     {
       for (unsigned int k = 0; k < b.n; ++k)
         {
-          const double drag = b.drag_coefficient[k] * (b.fluid_velocity[k] - b.velocity[k]).norm();
-          b.force[k] =
-            (b.bed_surface[k] * ratio * drag) *
+          const auto e =
             bed_lift_direction(b.fluid_fraction_gradient[k], b.diameter[k], fluid.gravity);
+          const double drag =
+            bed_parallel_drag(b.drag_coefficient[k], b.fluid_velocity[k] - b.velocity[k], e);
+          b.force[k] = (b.bed_surface[k] * ratio * drag) * e;
         }
     }
 

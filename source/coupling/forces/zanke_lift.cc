@@ -55,11 +55,12 @@ namespace vofdem
     {
       for (unsigned int k = 0; k < b.n; ++k)
         {
-          const double drag = b.drag_coefficient[k] * (b.fluid_velocity[k] - b.velocity[k]).norm();
-          const double r    = b.random_normal[k] * b.rms_ratio[k];
-          b.force[k] =
-            (b.bed_surface[k] * prefactor * r * r * drag) *
+          const auto e =
             bed_lift_direction(b.fluid_fraction_gradient[k], b.diameter[k], fluid.gravity);
+          const double drag =
+            bed_parallel_drag(b.drag_coefficient[k], b.fluid_velocity[k] - b.velocity[k], e);
+          const double r = b.random_normal[k] * b.rms_ratio[k];
+          b.force[k]     = (b.bed_surface[k] * prefactor * r * r * drag) * e;
         }
     }
 
