@@ -83,12 +83,13 @@ namespace vofdem
                       "Folder for everything the run writes (statistics.csv, "
                       "fields, particles, checkpoints), relative to the working "
                       "directory. It is created if missing.");
-    prm.declare_entry("Overwrite",
-                      "false",
-                      Bool(),
-                      "If the folder already holds a run (statistics.csv with rows, or checkpoints), "
-                      "`false` stops before any work; `true` replaces that run's "
-                      "files.");
+    prm.declare_entry(
+      "Overwrite",
+      "false",
+      Bool(),
+      "If the folder already holds a run (statistics.csv with rows, or checkpoints), "
+      "`false` stops before any work; `true` replaces that run's "
+      "files.");
     prm.declare_entry("Format",
                       "vtu",
                       Selection("vtu|hdf5|none"),

@@ -168,10 +168,9 @@ namespace vofdem
     void
     check_scene_files(const std::string &filename, std::vector<std::string> &chain, bool &any)
     {
-      std::error_code ec;
-      const auto      status = std::filesystem::status(filename, ec);
-      const std::string where =
-        chain.empty() ? "" : " (included from '" + chain.back() + "')";
+      std::error_code   ec;
+      const auto        status = std::filesystem::status(filename, ec);
+      const std::string where  = chain.empty() ? "" : " (included from '" + chain.back() + "')";
       check_input(std::filesystem::exists(status),
                   "Cannot open the scene file '" + filename + "'" + where + ".");
       check_input(std::filesystem::is_regular_file(status),
@@ -189,7 +188,8 @@ namespace vofdem
                              "' again. Remove the `include` that closes it.");
           }
       std::ifstream file(filename);
-      check_input(static_cast<bool>(file), "Cannot open the scene file '" + filename + "'" + where + ".");
+      check_input(static_cast<bool>(file),
+                  "Cannot open the scene file '" + filename + "'" + where + ".");
       chain.push_back(filename);
       std::string line;
       while (std::getline(file, line))

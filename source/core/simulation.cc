@@ -294,9 +294,9 @@ namespace vofdem
         if (memory > 0. && (bytes >= memory || cells >= 2e9))
           {
             std::ostringstream message;
-            message << std::setprecision(3) << "`Initial global refinement` = "
-                    << mesh.initial_refinement << " in `subsection Mesh` makes " << cells
-                    << " cells, at least " << bytes / 1e9
+            message << std::setprecision(3)
+                    << "`Initial global refinement` = " << mesh.initial_refinement
+                    << " in `subsection Mesh` makes " << cells << " cells, at least " << bytes / 1e9
                     << " GB for the mesh alone, more than this machine's " << memory / 1e9
                     << " GB: lower it (each level multiplies the cells by " << (1 << dim)
                     << "), or refine only where needed with `subsection Adaptivity`.";

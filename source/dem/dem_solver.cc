@@ -163,7 +163,8 @@ namespace vofdem
   void
   DEMSolver<dim>::check_overlap(const double overlap) const
   {
-    if (overlap_limit <= 0 || smallest_diameter <= 0 || overlap <= overlap_limit * smallest_diameter)
+    if (overlap_limit <= 0 || smallest_diameter <= 0 ||
+        overlap <= overlap_limit * smallest_diameter)
       return;
     // Where: the rank that has the largest overlap finds its contact again (in the positions
     // of the last forces) and describes it; rank 0 prints the first description.
@@ -212,8 +213,7 @@ namespace vofdem
     std::ostringstream message;
     message << "DEM: two grains, or a grain and a wall, overlap by " << overlap << " m ("
             << 100 * overlap / smallest_diameter << " % of the smallest diameter)" << where
-            << ", at step "
-            << context.time.step << " (t = " << context.time.time
+            << ", at step " << context.time.step << " (t = " << context.time.time
             << " s), more than `Overlap limit` (" << 100 * overlap_limit
             << " %) in `subsection DEM`. The grains hit harder than the contacts were set "
                "up for: raise `Characteristic velocity` there to the grains' real impact speed "

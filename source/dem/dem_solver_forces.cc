@@ -131,7 +131,8 @@ namespace vofdem
                         (p.j_local || p.id_i < p.id_j))
                       ++n_contacts;
                   }
-                else if ((x_[j] - x_[i]).norm_square() < reach * reach && (p.j_local || p.id_i < p.id_j))
+                else if ((x_[j] - x_[i]).norm_square() < reach * reach &&
+                         (p.j_local || p.id_i < p.id_j))
                   ++n_contacts;
                 continue;
               }
@@ -143,8 +144,8 @@ namespace vofdem
             Vector3 d = x_[j] - x_[i];
             if constexpr (periodic)
               d += periodic_shift[p.image];
-            const double  reach = r_[i] + r_[j];
-            const double  d2    = d.norm_square();
+            const double reach = r_[i] + r_[j];
+            const double d2    = d.norm_square();
             if (d2 >= reach * reach)
               {
                 // Not touching (most list entries): no square root, and the

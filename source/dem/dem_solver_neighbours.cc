@@ -256,7 +256,8 @@ namespace vofdem
       const auto scan = [&](const unsigned int i,
                             const Vector3     &x_i,
                             const std::size_t  b,
-                            const unsigned int image) __attribute__((always_inline)) {
+                            const unsigned int image) __attribute__((always_inline))
+      {
         const double r_i = r_[i];
         for (unsigned int m = start[b]; m < start[b + 1]; ++m)
           {
@@ -293,7 +294,7 @@ namespace vofdem
               for (unsigned int ny = 0; ny < n_around[1]; ++ny)
                 for (unsigned int nx = 0; nx < n_around[0]; ++nx)
                   {
-                    const Neighbour &kx = around[0][nx], &ky = around[1][ny], &kz = around[2][nz];
+                    const Neighbour   &kx = around[0][nx], &ky = around[1][ny], &kz = around[2][nz];
                     const unsigned int image = 9 * kz.image + 3 * ky.image + kx.image;
                     scan(i,
                          image == 13 ? x[i] : Vector3(x[i] - periodic_shift[image]),

@@ -111,7 +111,7 @@ namespace vofdem
       {
         predicted_move    = sums.largest(first + 7);
         predicted_overlap = sums.largest(first + 6);
-        predicted_dt   = dt_step;
+        predicted_dt      = dt_step;
       }
     else
       predicted_move = -1;

@@ -221,94 +221,94 @@ namespace vofdem
         std::string problem;
         if (Utilities::MPI::this_mpi_process(context.mpi_communicator) == 0)
           try
-          {
-            const std::string in_file = "`File name` in `" + where + "`: '" + file_name + "'";
-            std::string                                    line, section;
-            std::map<unsigned long, std::array<double, 7>> grains; // d x y z vx vy vz
-            std::map<unsigned long, int>                   types;
-            long long                                      header_atoms = -1;
-            unsigned int                                   n_velocities = 0;
-            while (std::getline(in, line))
-              {
-                const std::string text = trim(line);
-                // Section headers may carry a comment ("Atoms # granular").
-                const std::string word = text.substr(0, text.find_first_of(" \t#"));
-                if (word == "Atoms" || word == "Velocities")
-                  {
-                    section = word;
+            {
+              const std::string in_file = "`File name` in `" + where + "`: '" + file_name + "'";
+              std::string       line, section;
+              std::map<unsigned long, std::array<double, 7>> grains; // d x y z vx vy vz
+              std::map<unsigned long, int>                   types;
+              long long                                      header_atoms = -1;
+              unsigned int                                   n_velocities = 0;
+              while (std::getline(in, line))
+                {
+                  const std::string text = trim(line);
+                  // Section headers may carry a comment ("Atoms # granular").
+                  const std::string word = text.substr(0, text.find_first_of(" \t#"));
+                  if (word == "Atoms" || word == "Velocities")
+                    {
+                      section = word;
+                      continue;
+                    }
+                  if (text.empty() || text[0] == '#')
                     continue;
-                  }
-                if (text.empty() || text[0] == '#')
-                  continue;
-                std::istringstream fields(text);
-                if (section.empty())
-                  {
-                    // the header: "N atoms" is the count the Atoms section must have
-                    long long   n;
-                    std::string what;
-                    if ((fields >> n >> what) && what == "atoms")
-                      header_atoms = n;
-                    continue;
-                  }
-                unsigned long id;
-                if (section == "Atoms")
-                  {
-                    int                   type;
-                    double                density_in_file;
-                    std::array<double, 7> g{};
-                    if (!(fields >> id >> type >> g[0] >> density_in_file >> g[1] >> g[2] >> g[3]) ||
-                        !std::isfinite(g[0]) || !std::isfinite(g[1]) || !std::isfinite(g[2]) ||
-                        !std::isfinite(g[3]))
-                      throw InputError(in_file +
-                                       " has an Atoms line that is not `id type diameter "
-                                       "density x y z` (numbers): '" +
-                                       text + "'.");
-                    check_input(grains.count(id) == 0,
-                                in_file + " has two Atoms lines for the grain id " +
-                                  std::to_string(id) + ".");
-                    grains[id] = g;
-                    types[id]  = type;
-                  }
-                else
-                  {
-                    double vx, vy, vz;
-                    if (!(fields >> id >> vx >> vy >> vz) || !std::isfinite(vx) ||
-                        !std::isfinite(vy) || !std::isfinite(vz))
-                      throw InputError(in_file +
-                                       " has a Velocities line that is not `id vx vy vz "
-                                       "[wx wy wz]` (numbers): '" +
-                                       text + "'.");
-                    check_input(grains.count(id) == 1,
-                                in_file + " has a Velocities line for the grain id " +
-                                  std::to_string(id) +
-                                  ", which has no Atoms line before it.");
-                    grains[id][4] = vx;
-                    grains[id][5] = vy;
-                    grains[id][6] = vz;
-                    ++n_velocities;
-                  }
-              }
-            check_input(!grains.empty(), in_file + " has no Atoms.");
-            check_input(header_atoms < 0 || static_cast<long long>(grains.size()) == header_atoms,
-                        in_file + " says " + std::to_string(header_atoms) +
-                          " atoms in its header but has " + std::to_string(grains.size()) +
-                          " Atoms lines: is it truncated?");
-            check_input(n_velocities == 0 || n_velocities == grains.size(),
-                        in_file + " has " + std::to_string(n_velocities) +
-                          " Velocities lines for " + std::to_string(grains.size()) +
-                          " Atoms: is it truncated?");
-            for (const auto &[id, g] : grains)
-              {
-                Point<dim> p;
-                for (unsigned int d = 0; d < dim; ++d)
-                  p[d] = g[1 + d];
-                insertion_points.push_back(p);
-                insertion_materials.push_back(std::max(0, types[id] - 1));
-                insertion_diameters.push_back(g[0]);
-                for (unsigned int d = 0; d < dim; ++d)
-                  insertion_velocities.push_back(g[4 + d]);
-              }
-          }
+                  std::istringstream fields(text);
+                  if (section.empty())
+                    {
+                      // the header: "N atoms" is the count the Atoms section must have
+                      long long   n;
+                      std::string what;
+                      if ((fields >> n >> what) && what == "atoms")
+                        header_atoms = n;
+                      continue;
+                    }
+                  unsigned long id;
+                  if (section == "Atoms")
+                    {
+                      int                   type;
+                      double                density_in_file;
+                      std::array<double, 7> g{};
+                      if (!(fields >> id >> type >> g[0] >> density_in_file >> g[1] >> g[2] >>
+                            g[3]) ||
+                          !std::isfinite(g[0]) || !std::isfinite(g[1]) || !std::isfinite(g[2]) ||
+                          !std::isfinite(g[3]))
+                        throw InputError(in_file +
+                                         " has an Atoms line that is not `id type diameter "
+                                         "density x y z` (numbers): '" +
+                                         text + "'.");
+                      check_input(grains.count(id) == 0,
+                                  in_file + " has two Atoms lines for the grain id " +
+                                    std::to_string(id) + ".");
+                      grains[id] = g;
+                      types[id]  = type;
+                    }
+                  else
+                    {
+                      double vx, vy, vz;
+                      if (!(fields >> id >> vx >> vy >> vz) || !std::isfinite(vx) ||
+                          !std::isfinite(vy) || !std::isfinite(vz))
+                        throw InputError(in_file +
+                                         " has a Velocities line that is not `id vx vy vz "
+                                         "[wx wy wz]` (numbers): '" +
+                                         text + "'.");
+                      check_input(grains.count(id) == 1,
+                                  in_file + " has a Velocities line for the grain id " +
+                                    std::to_string(id) + ", which has no Atoms line before it.");
+                      grains[id][4] = vx;
+                      grains[id][5] = vy;
+                      grains[id][6] = vz;
+                      ++n_velocities;
+                    }
+                }
+              check_input(!grains.empty(), in_file + " has no Atoms.");
+              check_input(header_atoms < 0 || static_cast<long long>(grains.size()) == header_atoms,
+                          in_file + " says " + std::to_string(header_atoms) +
+                            " atoms in its header but has " + std::to_string(grains.size()) +
+                            " Atoms lines: is it truncated?");
+              check_input(n_velocities == 0 || n_velocities == grains.size(),
+                          in_file + " has " + std::to_string(n_velocities) +
+                            " Velocities lines for " + std::to_string(grains.size()) +
+                            " Atoms: is it truncated?");
+              for (const auto &[id, g] : grains)
+                {
+                  Point<dim> p;
+                  for (unsigned int d = 0; d < dim; ++d)
+                    p[d] = g[1 + d];
+                  insertion_points.push_back(p);
+                  insertion_materials.push_back(std::max(0, types[id] - 1));
+                  insertion_diameters.push_back(g[0]);
+                  for (unsigned int d = 0; d < dim; ++d)
+                    insertion_velocities.push_back(g[4 + d]);
+                }
+            }
           catch (const InputError &e)
             {
               problem = e.what();

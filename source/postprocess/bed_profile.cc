@@ -253,8 +253,8 @@ namespace vofdem
     double                mean = 0, minimum = 0, maximum = 0;
 
     /** The reference profile of the scour metrics: each column's height and grain volume. */
-    bool                  have_reference = false;
-    std::vector<double>   reference_height, reference_volume;
+    bool                have_reference = false;
+    std::vector<double> reference_height, reference_volume;
     /** scour_depth_max, scour_x_max, deposition_height_max, deposition_x_max,
         eroded_volume, deposited_volume */
     std::array<double, 6> scour{};

@@ -111,7 +111,7 @@ main()
   };
   const double D0 = gamma[0] * along_bed(uf[0] - up[0], e0),
                D1 = gamma[1] * along_bed(uf[1] - up[1], e1);
-  char               name[64];
+  char name[64];
 
   chepil->compute(fluid, b);
   check("chepil, grain on the bed", force[0], 0.85 * D0 * e0);
