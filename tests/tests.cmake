@@ -449,6 +449,18 @@ foreach(_ranks 1 2)
   set_tests_properties(coupling/incipient_motion_below${_suffix} coupling/incipient_motion_above${_suffix}
     PROPERTIES FIXTURES_REQUIRED incipient_bed)
 endforeach()
+# prm/bedload.prm at a reduced size (0.3 s at theta = 0.3; the shipped entries through
+# scenes/bedload_body.prm, the file without its include line): no grain lost through the
+# periodic boundaries, the first row's Shields number f h's, and grains carried downstream
+# from 0.1 s on (bedload_rate >= 5e-5 m^2/s on every row from 0.1 s: measured 1.0e-4 to 1.3e-4,
+# q* 0.3-0.4; the measured theta falls from f h = 0.3 to 0.23 as the flow accelerates).
+file(READ ${VOFDEM_SOURCE_DIR}/prm/bedload.prm _bedload)
+string(REGEX REPLACE "\ninclude [^\n]*\n" "\n" _bedload "${_bedload}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/scenes/bedload_body.prm "${_bedload}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${VOFDEM_SOURCE_DIR}/prm/bedload.prm)
+vofdem_reference_test(coupling/bedload PRM scenes/coupling_bedload.prm
+  CHECKS "particles=1300:0,shields_number@0:0>=0.2999,shields_number@0:0<=0.3001,bedload_rate@0.1:0.3>=5e-5")
+set_tests_properties(coupling/bedload PROPERTIES FIXTURES_REQUIRED incipient_bed)
 # A reference test on the bed of coupling/bed_column, as NAME on 1 rank and NAME_np2 on 2.
 function(_bed_test_1_2 NAME PRM CHECKS)
   foreach(_ranks 1 2)
