@@ -1,7 +1,7 @@
 #!/bin/sh
 # Runs prm/bedload.prm at theta = 0.06, 0.08, 0.12 with each lift model (none, chepil, zanke),
 # two runs at a time, into output/bedload-<model>-<theta>, then prints the table of
-# benchmarks/bedload/analyze.py. From the project root, after the build:
+# benchmarks/bedload/analyze.py (about 30 minutes). From the project root, after the build:
 #   sh benchmarks/bedload/run.sh            (all nine runs)
 #   sh benchmarks/bedload/run.sh zanke      (one lift model's three)
 set -e
