@@ -429,9 +429,10 @@ set_tests_properties(coupling/bed_column PROPERTIES FIXTURES_SETUP coupling_bed)
 # the scene shortened to 0.6 s, on 1 and 2 ranks. Below the onset (f h at theta = 0.02; the
 # flow slowing from its initial profile raises the bed's stress to theta = 0.057 at 0.1 s,
 # then 0.028): at most 2 % of the 180 surface grains move a diameter (1 seen). Far above it
-# (f h at theta = 0.3 at once; the accelerating flow takes most of it: theta 0.09-0.13 at the
-# bed): none has moved within 0.1 s, 34-38 % have at 0.6 s. The first row's Shields number
-# is f h's (dq/dt = 0 there).
+# (f h at theta = 0.3 at once; the accelerating flow takes most of it: theta 0.060-0.061 at
+# the bed from 0.3 s on, above the onset 0.046 of the scene's 3 mm cells; it was 0.09-0.13 on
+# the 6 mm cells before session 17): none has moved within 0.1 s, 32-33 % have at 0.6 s.
+# The first row's Shields number is f h's (dq/dt = 0 there).
 vofdem_reference_test(coupling/incipient_bed PRM scenes/coupling_incipient_bed.prm
   CHECKS "particles=1300:0,particle_centroid_z=0.00446379523398714:1e-4")
 set_tests_properties(coupling/incipient_bed PROPERTIES FIXTURES_SETUP incipient_bed)
@@ -445,7 +446,7 @@ foreach(_ranks 1 2)
     CHECKS "moving_fraction<=0.02,surface_grains@0.1:0.6>=150,particles=1300:0,shields_number@0:0>=0.0199,shields_number@0:0<=0.0201")
   vofdem_reference_test(coupling/incipient_motion_above${_suffix}
     PRM scenes/coupling_incipient_motion_above.prm RANKS ${_ranks}
-    CHECKS "moving_fraction@0:0.1<=0,moving_fraction@0.6:0.6>=0.2,particles=1300:0,shields_number@0:0>=0.2999,shields_number@0.3:0.6>=0.09")
+    CHECKS "moving_fraction@0:0.1<=0,moving_fraction@0.6:0.6>=0.2,particles=1300:0,shields_number@0:0>=0.2999,shields_number@0.3:0.6>=0.055")
   set_tests_properties(coupling/incipient_motion_below${_suffix} coupling/incipient_motion_above${_suffix}
     PROPERTIES FIXTURES_REQUIRED incipient_bed)
 endforeach()
