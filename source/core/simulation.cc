@@ -283,23 +283,32 @@ namespace vofdem
       {
         // Before the refinement: a mesh that cannot fit ended in bad_alloc and MPI_Abort.
         // The estimate: 2^(dim level) cells per coarse cell, each at least 1 kB with its
-        // p4est quadrant, deal.II's cell data and a few DoFs, against the machine's memory
-        // (every rank's share on one node).
+        // p4est quadrant, deal.II's cell data and a few DoFs, against the memory of the run's
+        // nodes.
         const double cells = static_cast<double>(triangulation.n_global_coarse_cells()) *
                              std::pow(2., dim * static_cast<double>(mesh.initial_refinement));
-        const double bytes  = 1024. * cells;
-        const long   pages  = sysconf(_SC_PHYS_PAGES);
-        const long   size   = sysconf(_SC_PAGE_SIZE);
-        const double memory = pages > 0 && size > 0 ? static_cast<double>(pages) * size : 0.;
+        const double bytes = 1024. * cells;
+        const long   pages = sysconf(_SC_PHYS_PAGES);
+        const long   size  = sysconf(_SC_PAGE_SIZE);
+        // the memory of every node the run has: this node's times the number of nodes (the
+        // ranks over the ranks on this node)
+        MPI_Comm node;
+        MPI_Comm_split_type(mpi_communicator, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+        const double nodes =
+          static_cast<double>(Utilities::MPI::n_mpi_processes(mpi_communicator)) /
+          Utilities::MPI::n_mpi_processes(node);
+        MPI_Comm_free(&node);
+        const double memory =
+          pages > 0 && size > 0 ? nodes * static_cast<double>(pages) * size : 0.;
         if (memory > 0. && (bytes >= memory || cells >= 2e9))
           {
             std::ostringstream message;
             message << std::setprecision(3)
                     << "`Initial global refinement` = " << mesh.initial_refinement
                     << " in `subsection Mesh` makes " << cells << " cells, at least " << bytes / 1e9
-                    << " GB for the mesh alone, more than this machine's " << memory / 1e9
-                    << " GB: lower it (each level multiplies the cells by " << (1 << dim)
-                    << "), or refine only where needed with `subsection Adaptivity`.";
+                    << " GB for the mesh alone, more than the " << memory / 1e9
+                    << " GB of the run's nodes: lower it (each level multiplies the cells by "
+                    << (1 << dim) << "), or refine only where needed with `subsection Adaptivity`.";
             throw InputError(message.str());
           }
         triangulation.refine_global(mesh.initial_refinement);
