@@ -14,6 +14,7 @@
 #include <vofdem/postprocess/csv_file.h>
 #include <vofdem/postprocess/postprocessor.h>
 
+#include "bed_level.h"
 #include <cmath>
 #include <limits>
 
@@ -88,36 +89,25 @@ namespace vofdem
     void
     execute(const SimulationContext<dim> &context) override
     {
-      Tensor<1, dim> up;
-      up[dim - 1] = 1;
       double g = 0, rho = 0;
       if (fluid != nullptr)
         {
-          const auto c = fluid->constants();
-          g            = c.gravity.norm();
-          rho          = c.density;
-          if (g > 0)
-            up = -c.gravity / g;
+          g   = fluid->constants().gravity.norm();
+          rho = fluid->constants().density;
         }
       if (area == 0)
         {
-          double   low = std::numeric_limits<double>::max(), high = -low;
-          ExactSum volume;
+          // the bed's area: the mesh's volume over its extent along up
+          const Tensor<1, dim> up = upward(fluid);
+          ExactSum             volume;
           for (const auto &cell : context.triangulation.active_cell_iterators())
             if (cell->is_locally_owned())
-              {
-                volume += cell->measure();
-                for (const auto v : cell->vertex_indices())
-                  {
-                    low  = std::min(low, up * cell->vertex(v));
-                    high = std::max(high, up * cell->vertex(v));
-                  }
-              }
+              volume += cell->measure();
           std::vector<ExactSum> sums{volume};
           ExactSum::reduce(sums, context.mpi_communicator);
-          low  = Utilities::MPI::min(low, context.mpi_communicator);
-          high = Utilities::MPI::max(high, context.mpi_communicator);
-          area = sums[0].value() / (high - low);
+          const double low  = lowest_height(context.triangulation, up, context.mpi_communicator);
+          const double high = -lowest_height(context.triangulation, -up, context.mpi_communicator);
+          area              = sums[0].value() / (high - low);
         }
       const unsigned int    velocity = particles->velocity_slot();
       const unsigned int    diameter = particles->diameter_slot();
