@@ -137,3 +137,16 @@ vofdem_error_test(bad_input/mesh_too_large_np2 PRM bad_input/mesh_too_large.prm 
 # A DEM run whose contacts are too stiff for its time step (the check bypassed by a low
 # `Characteristic velocity`) stops at the `Overlap limit` with the cause (exit code 2).
 vofdem_error_test(bad_input/dem_overlap_limit PRM bad_input/dem_overlap_limit.prm EXIT_CODE 2 MESSAGE "of grain 0 with the wall of boundary 'zmin' at (0.005, 0.005, " "more than `Overlap limit` (25 %) in `subsection DEM`" "raise `Characteristic velocity` there to the grains' real impact speed")
+# Graded boxes (`Grading`, `Grade towards` in `subsection Mesh / subsection Box`): a ratio per
+# axis, >= 1, and one of min, max, both per axis.
+vofdem_error_test(bad_input/mesh_grading_count PRM bad_input/mesh_grading_count.prm MESSAGE "`Grading` in `subsection Mesh / subsection Box` needs 2 comma-separated ratios >= 1" "(it has 1)")
+vofdem_error_test(bad_input/mesh_grading_below_one PRM bad_input/mesh_grading_below_one.prm MESSAGE "`Grading` in `subsection Mesh / subsection Box`: the ratio of axis y is 0.9; give a ratio >= 1")
+vofdem_error_test(bad_input/mesh_grade_towards_word PRM bad_input/mesh_grade_towards_word.prm MESSAGE "`Grade towards` in `subsection Mesh / subsection Box`: 'bottom' (axis y) is not one of min, max, both.")
+# The `wall friction` postprocessor: its boundaries, `Half height` > 0, a constant viscosity,
+# and the one boundary the fluid measures the force on (shared with `forces`).
+vofdem_error_test(bad_input/wall_friction_without_wall_boundary PRM bad_input/wall_friction_without_wall_boundary.prm MESSAGE "needs `Wall boundary` in `subsection Postprocess / subsection Wall friction`")
+vofdem_error_test(bad_input/wall_friction_unknown_boundary PRM bad_input/wall_friction_unknown_boundary.prm MESSAGE "`Flow boundary` in `subsection Postprocess / subsection Wall friction` names boundary 'outlet'" "its boundaries are")
+vofdem_error_test(bad_input/wall_friction_half_height_zero PRM bad_input/wall_friction_half_height_zero.prm MESSAGE "`Half height` in `subsection Postprocess / subsection Wall friction` must be a length > 0 in m" "it is '0'")
+vofdem_error_test(bad_input/wall_friction_variable_viscosity PRM bad_input/wall_friction_variable_viscosity.prm MESSAGE "needs a constant `Density` and `Viscosity` in `subsection Fluid`")
+vofdem_error_test(bad_input/wall_friction_forces_other_boundary PRM bad_input/wall_friction_forces_other_boundary.prm MESSAGE "the fluid measures it on one boundary only" "('ymax')" "('ymin') must name the same boundary")
+vofdem_error_test(bad_input/wall_friction_with_vof PRM bad_input/wall_friction_with_vof.prm MESSAGE "needs one fluid of constant density and viscosity, and the VOF's mixture replaces those of `subsection Fluid`")

@@ -66,3 +66,16 @@ set(_scour "scour_depth_max=0.0025:1e-9,scour_x_max=0.0125:1e-12,deposition_heig
 vofdem_reference_test(postprocess/scour_shift PRM postprocess/scour_shift.prm CHECKS "${_scour}")
 vofdem_reference_test(postprocess/scour_shift_np2 PRM postprocess/scour_shift.prm RANKS 2 CHECKS "${_scour}")
 vofdem_restart_test(postprocess/scour_shift_restart PRM postprocess/scour_shift_restart.prm RANKS 1 SPLIT_STEP 250)
+
+# `wall friction` on a laminar half channel (tests/postprocess/wall_friction_channel.prm):
+# periodic in x, no-slip bed, slip lid at h = 0.5, body force f = 6, rho = 2, mu = 0.1, on
+# 4 x 16 cells graded by 1.1 from the bed (`Grading`, `Grade towards = min`). The velocity is
+# in the Q2 space, so the exact tau_w = f h = 3 Pa, U_b = f h^2 / (3 mu) = 5 m/s,
+# u_tau = sqrt(1.5), C_f = 2 tau_w / (rho U_b^2) = 0.12 and Re_tau = 10 sqrt(1.5) hold to the
+# solver's tolerance: measured within 3e-14 relative (1 and 2 ranks), checked at 1e-10; with
+# `forces` on the same wall (tau_w L = 6 N/m).
+set(_wall_friction "wall_shear_stress=3:1e-10,bulk_velocity=5:1e-10,friction_velocity=1.224744871391589:1e-10,friction_coefficient=0.12:1e-10,friction_reynolds_number=12.24744871391589:1e-10,force_x=6:1e-10,velocity_error_l2@1:1<=1e-11")
+vofdem_reference_test(postprocess/wall_friction_channel PRM postprocess/wall_friction_channel.prm
+  CHECKS "${_wall_friction}")
+vofdem_reference_test(postprocess/wall_friction_channel_np2 PRM postprocess/wall_friction_channel.prm
+  RANKS 2 CHECKS "${_wall_friction}")

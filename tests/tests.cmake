@@ -9,6 +9,9 @@ vofdem_unit_test(exact_sum RANKS 2)
 vofdem_unit_test(grid_sum)
 vofdem_unit_test(grid_sum RANKS 2)
 vofdem_unit_test(weir_mesh)
+# Graded boxes (`Grading`, `Grade towards`): the coarse cell sizes, and periodic pairs along
+# and across a graded axis.
+vofdem_unit_test(box_grading)
 vofdem_unit_test(dem_contact)
 vofdem_unit_test(drag_laws)
 # Zanke (seed eqs. 9-10) against the independent Python evaluation zanke_reference.py (both

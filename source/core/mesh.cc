@@ -15,9 +15,11 @@
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/mesh.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
+#include <sstream>
 
 namespace vofdem
 {
@@ -341,6 +343,28 @@ namespace vofdem
                       ones,
                       Patterns::Anything(),
                       "Coarse cells per direction, dim comma-separated integers.");
+    prm.declare_entry(
+      "Grading",
+      ones,
+      Patterns::Anything(),
+      "The ratio r of the sizes of successive coarse cells along each axis, dim "
+      "comma-separated numbers >= 1. 1: the `Subdivisions` cells of the axis are all alike "
+      "(the uniform box). r > 1: they form a geometric sequence h, r h, r^2 h, ... whose "
+      "smallest cell h is at the side(s) of `Grade towards`; with n cells the largest is "
+      "r^(n-1) h (`min`, `max`) or r^(ceil(n/2)-1) h (`both`). E.g. a wall-resolved channel "
+      "between ymin and ymax: `Grading = 1, 1.1` and `Grade towards = both, both`. "
+      "`Initial global refinement` halves every coarse cell, so the size changes by r "
+      "between coarse cells only. A graded axis may carry a pair of `Periodic boundaries` "
+      "(its two sides keep the same faces), and so may the axes across it.");
+    prm.declare_entry("Grade towards",
+                      dim == 2 ? "both, both" : "both, both, both",
+                      Patterns::Anything(),
+                      "Where the smallest coarse cell of each graded axis is (see `Grading`), "
+                      "dim comma-separated words: `min` (at the axis' min side, the cells "
+                      "grow towards max), `max` (the reverse), or `both` (symmetric: the "
+                      "smallest at both sides, the largest in the middle, one largest cell "
+                      "for an odd number of cells, two for an even one). An axis of `Grading` "
+                      "1 is uniform whatever its word.");
     prm.leave_subsection();
     prm.enter_subsection("Weir");
     prm.declare_entry("Inlet length",
@@ -385,9 +409,12 @@ namespace vofdem
     boundary_names      = prm.get("Boundary names");
     periodic_boundaries = prm.get("Periodic boundaries");
     prm.enter_subsection("Box");
-    lower                 = get_double_list(prm, "Lower corner");
-    upper                 = get_double_list(prm, "Upper corner");
-    std::vector<double> n = get_double_list(prm, "Subdivisions");
+    lower                                  = get_double_list(prm, "Lower corner");
+    upper                                  = get_double_list(prm, "Upper corner");
+    std::vector<double>            n       = get_double_list(prm, "Subdivisions");
+    const std::vector<std::string> towards = split_and_trim(prm.get("Grade towards"), ',');
+    grading =
+      parse_double_list(prm.get("Grading"), "Grading` in `subsection Mesh / subsection Box");
     prm.leave_subsection();
     prm.enter_subsection("Weir");
     inlet_length     = get_positive(prm, "Inlet length", "subsection Mesh / subsection Weir");
@@ -424,6 +451,49 @@ namespace vofdem
             check_input(n[d] >= 1 && n[d] == std::floor(n[d]),
                         "`Subdivisions` in `" + where + "` must be whole numbers >= 1.");
             subdivisions[d] = static_cast<unsigned int>(n[d]);
+          }
+
+        const std::string axes = dim == 2 ? "x, y" : "x, y, z";
+        check_input(grading.size() == dim,
+                    "`Grading` in `" + where + "` needs " + std::to_string(dim) +
+                      " comma-separated ratios >= 1 (one per axis " + axes +
+                      "; 1: uniform) for a " + std::to_string(dim) + "D scene (it has " +
+                      std::to_string(grading.size()) + ").");
+        check_input(towards.size() == dim,
+                    "`Grade towards` in `" + where + "` needs " + std::to_string(dim) +
+                      " comma-separated words among min, max, both (one per axis " + axes +
+                      ") for a " + std::to_string(dim) + "D scene (it has " +
+                      std::to_string(towards.size()) + ").");
+        grade_towards.resize(dim);
+        for (unsigned int d = 0; d < dim; ++d)
+          {
+            const std::string  axis(1, "xyz"[d]);
+            std::ostringstream ratio;
+            ratio << grading[d];
+            check_input(grading[d] >= 1,
+                        "`Grading` in `" + where + "`: the ratio of axis " + axis + " is " +
+                          ratio.str() +
+                          "; give a ratio >= 1 (1: uniform) and put the smallest cell on "
+                          "the side you want with `Grade towards` (min, max or both), not "
+                          "with a ratio below 1.");
+            if (towards[d] == "min")
+              grade_towards[d] = GradeTowards::min;
+            else if (towards[d] == "max")
+              grade_towards[d] = GradeTowards::max;
+            else if (towards[d] == "both")
+              grade_towards[d] = GradeTowards::both;
+            else
+              throw InputError("`Grade towards` in `" + where + "`: '" + towards[d] + "' (axis " +
+                               axis + ") is not one of min, max, both.");
+            // (a ratio so large that the smallest cell vanishes next to the largest)
+            const auto sizes =
+              graded_cell_sizes(upper[d] - lower[d], subdivisions[d], grading[d], grade_towards[d]);
+            const double h_min = *std::min_element(sizes.begin(), sizes.end());
+            check_input(std::isfinite(h_min) && h_min > 1e-10 * (upper[d] - lower[d]),
+                        "`Grading` in `" + where + "`: the ratio " + ratio.str() + " of axis " +
+                          axis + " over " + std::to_string(subdivisions[d]) +
+                          " cells makes its smallest cell vanish next to its largest; lower "
+                          "the ratio or the `Subdivisions`.");
           }
       }
     else if (type == "weir")
@@ -519,6 +589,32 @@ namespace vofdem
 
 
 
+  std::vector<double>
+  graded_cell_sizes(const double                       length,
+                    const unsigned int                 n,
+                    const double                       ratio,
+                    const MeshParameters::GradeTowards towards)
+  {
+    // The weights r^k, k the cell's distance (in cells) from the nearest side that has the
+    // smallest cell, scaled to the length.
+    std::vector<double> sizes(n);
+    double              sum = 0;
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        const unsigned int k =
+          towards == MeshParameters::GradeTowards::min ? i :
+          towards == MeshParameters::GradeTowards::max ? n - 1 - i :
+                                                         std::min(i, n - 1 - i);
+        sizes[i] = std::pow(ratio, static_cast<double>(k));
+        sum += sizes[i];
+      }
+    for (auto &h : sizes)
+      h *= length / sum;
+    return sizes;
+  }
+
+
+
   template <int dim>
   void
   create_coarse_mesh(parallel::distributed::Triangulation<dim, dim> &tria,
@@ -533,7 +629,21 @@ namespace vofdem
             lower[d] = p.lower[d];
             upper[d] = p.upper[d];
           }
-        GridGenerator::subdivided_hyper_rectangle(tria, p.subdivisions, lower, upper, true);
+        bool graded = false;
+        for (unsigned int d = 0; d < dim; ++d)
+          graded = graded || (p.grading[d] != 1 && p.subdivisions[d] > 1);
+        if (!graded)
+          GridGenerator::subdivided_hyper_rectangle(tria, p.subdivisions, lower, upper, true);
+        else
+          {
+            std::vector<std::vector<double>> steps(dim);
+            for (unsigned int d = 0; d < dim; ++d)
+              steps[d] = graded_cell_sizes(upper[d] - lower[d],
+                                           p.subdivisions[d],
+                                           p.grading[d],
+                                           p.grade_towards[d]);
+            GridGenerator::subdivided_hyper_rectangle(tria, steps, lower, upper, true);
+          }
       }
     else if (p.type == "weir")
       weir_mesh(p, tria);

@@ -83,6 +83,19 @@ namespace vofdem
     std::vector<double>       lower{0, 0, 0};
     std::vector<double>       upper{1, 1, 1};
     std::vector<unsigned int> subdivisions{1, 1, 1};
+    /** The side of a graded axis where its smallest coarse cell is (`Grade towards`). */
+    enum class GradeTowards
+    {
+      min,
+      max,
+      both
+    };
+    /** The ratio of the sizes of successive coarse cells along each axis (`Grading`, >= 1;
+        1: uniform) and the side(s) of the smallest. */
+    std::vector<double>       grading{1, 1, 1};
+    std::vector<GradeTowards> grade_towards{GradeTowards::both,
+                                            GradeTowards::both,
+                                            GradeTowards::both};
 
     // weir (seed Tables 2 and 3)
     double inlet_length     = 0.5;
@@ -107,6 +120,18 @@ namespace vofdem
     BoundaryInfo
     boundary_info(const unsigned int dim) const;
   };
+
+  /**
+   * The sizes of the `n` coarse cells of a box along an axis of length `length`, from its
+   * min side: a geometric sequence of ratio `ratio` (>= 1) whose smallest cell is at the min
+   * side, at the max side, or at both (symmetric: the largest in the middle, one largest
+   * cell for an odd `n`, two for an even one). They add up to `length`.
+   */
+  std::vector<double>
+  graded_cell_sizes(const double                       length,
+                    const unsigned int                 n,
+                    const double                       ratio,
+                    const MeshParameters::GradeTowards towards);
 
   /**
    * Create the coarse mesh (no global refinement yet) with boundary ids and
