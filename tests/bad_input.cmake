@@ -74,7 +74,7 @@ vofdem_error_test(bad_input/coupling_bed_bottom_not_a_number PRM bad_input/coupl
 vofdem_error_test(bad_input/load_balancing_negative_imbalance PRM bad_input/load_balancing_negative_imbalance.prm MESSAGE "entry named Maximum imbalance does not match" )
 vofdem_error_test(bad_input/load_balancing_negative_contact_weight PRM bad_input/load_balancing_negative_contact_weight.prm MESSAGE "entry named Contact weight does not match" )
 vofdem_error_test(bad_input/fluid_weak_no_slip_penalty_zero PRM bad_input/fluid_weak_no_slip_penalty_zero.prm MESSAGE "`Weak no-slip penalty`" "must be > 0")
-vofdem_error_test(bad_input/fluid_force_on_weak_no_slip PRM bad_input/fluid_force_on_weak_no_slip.prm MESSAGE "`Boundary = top` in `subsection Postprocess / subsection Forces`" "Fluid = no-slip")
+vofdem_error_test(bad_input/fluid_force_on_weak_no_slip PRM bad_input/fluid_force_on_weak_no_slip.prm MESSAGE "Boundary 'top' (`subsection Postprocess / subsection Forces`) has `Fluid = weak no-slip`" "Fluid = no-slip")
 # The moved postprocessing entries: listed without their physics, a one-line error naming
 # the postprocessor and the physics; at their old place, deal.II's error for an unknown entry.
 vofdem_error_test(bad_input/postprocess_bubble_without_vof PRM bad_input/postprocess_bubble_without_vof.prm MESSAGE "The `bubble` postprocessor in `List` of `subsection Postprocess` needs the free surface" "`subsection VOF`")
@@ -106,6 +106,11 @@ vofdem_error_test(bad_input/periodic_pair_twice PRM bad_input/periodic_pair_twic
 vofdem_error_test(bad_input/turbulence_without_fluid PRM bad_input/turbulence_without_fluid.prm MESSAGE "`Model` in `subsection Turbulence` needs the fluid")
 vofdem_error_test(bad_input/turbulence_laplacian PRM bad_input/turbulence_laplacian.prm MESSAGE "`Viscous term = laplacian`" "use `Viscous term = stress`")
 vofdem_error_test(bad_input/turbulence_smagorinsky_zero PRM bad_input/turbulence_smagorinsky_zero.prm MESSAGE "`Smagorinsky constant` in `subsection Turbulence` must be > 0")
+vofdem_error_test(bad_input/sst_without_fluid PRM bad_input/sst_without_fluid.prm MESSAGE "`Model = k-omega-sst` in `subsection Turbulence` needs the fluid")
+vofdem_error_test(bad_input/sst_negative_constant PRM bad_input/sst_negative_constant.prm MESSAGE "`beta_star` in `subsection Turbulence / subsection k-omega SST / subsection Model constants` must be > 0")
+vofdem_error_test(bad_input/sst_variable_viscosity PRM bad_input/sst_variable_viscosity.prm MESSAGE "takes a fluid of constant density and viscosity")
+vofdem_error_test(bad_input/sst_initial_omega_zero PRM bad_input/sst_initial_omega_zero.prm MESSAGE "`subsection Initial specific dissipation rate` in `subsection Turbulence / subsection k-omega SST` must be > 0")
+vofdem_error_test(bad_input/sst_length_scale_zero PRM bad_input/sst_length_scale_zero.prm MESSAGE "`Inlet length scale` in `subsection Turbulence / subsection k-omega SST` must be > 0")
 vofdem_error_test(bad_input/dem_periodic_np2 PRM bad_input/dem_periodic_np2.prm RANKS 2 MESSAGE "`Particles = periodic`" "runs on one MPI rank only")
 vofdem_error_test(bad_input/particles_periodic_without_pair PRM bad_input/particles_periodic_without_pair.prm MESSAGE "`Particles = periodic` in `subsection Boundary conditions / subsection zmax` needs the boundary in a pair")
 vofdem_error_test(bad_input/particles_outflow_on_periodic PRM bad_input/particles_outflow_on_periodic.prm MESSAGE "`Particles = outflow` in `subsection Boundary conditions / subsection xmin` cannot be")

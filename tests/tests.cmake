@@ -196,6 +196,24 @@ vofdem_reference_test(turbulence/bed_shear_stress_transient PRM scenes/turbulenc
 # bed's force L rho (nu + nu_t) gamma = 1.180625e-3 (laminar 1e-3).
 vofdem_reference_test(turbulence/smagorinsky_couette PRM scenes/turbulence_smagorinsky_couette.prm
   CHECKS "force_x=1.180625e-3:1e-12,eddy_viscosity_max=1.80625e-4:1e-12")
+# `Model = k-omega-sst`: the wall-resolved channel at Re_tau = 395 (steady, half the channel)
+# against the DNS of Moser, Kim & Mansour (C_f = 6.50e-3 within 5 %; 6.384e-3 at these 48
+# cells, the discrete value to 1e-5 too: 1 and 2 ranks differ by 2e-6, the steady cycles by 5e-6 from 60 to 120), on 1 and 2 ranks; the shipped scene (96 cells:
+# 6.657e-3, +2.4 %). No node of k or omega is clipped (the M-matrix keeps them >= 0 and > 0).
+set(_sst_channel "friction_coefficient=6.50e-3:0.05,bulk_velocity=17.69949:1e-5,friction_reynolds_number=395:1e-9,turbulence_clipped_nodes<=0,turbulent_kinetic_energy_min>=0")
+vofdem_reference_test(turbulence/sst_channel PRM scenes/turbulence_sst_channel.prm
+  CHECKS "${_sst_channel}")
+vofdem_reference_test(turbulence/sst_channel_np2 PRM scenes/turbulence_sst_channel.prm RANKS 2
+  CHECKS "${_sst_channel}")
+vofdem_reference_test(turbulence/turbulent_channel_shipped PRM ../prm/turbulent-channel.prm
+  CHECKS "friction_coefficient=6.50e-3:0.03,bulk_velocity=17.33323:1e-6,turbulence_clipped_nodes<=0")
+# k-omega SST under stress: a sudden start at Re_h = 5e4 on a coarse mesh, CFL up to 7.7,
+# k = 0 at t = 0: k >= 0, omega >= its wall value 0.512 and no node clipped in every step
+# (the test fails if the discrete upwinding is taken out: k then goes negative); and the
+# same run resumed from a checkpoint (k, omega and the fluid bit for bit).
+vofdem_reference_test(turbulence/sst_sudden_start PRM scenes/turbulence_sst_sudden_start.prm
+  CHECKS "turbulence_clipped_nodes<=0,turbulent_kinetic_energy_min>=0,specific_dissipation_rate_min>=0.5,eddy_viscosity_max>=0,turbulent_kinetic_energy_max=0.015:1e-12")
+vofdem_restart_test(turbulence/sst_restart_np1 PRM scenes/turbulence_sst_restart.prm RANKS 1 SPLIT_STEP 10)
 # The Taylor-Green vortex in a doubly periodic box (BDF2, Q2/Q1): convection and pressure
 # across the periodic faces. Observed orders of levels 4 -> 5 at t = 1: velocity 4.0, pressure
 # 2.1; the kinetic energy at t = 1 is pi^2 exp(-0.2) = 8.08055 within 5e-4 at 16 x 16 cells

@@ -383,6 +383,11 @@ namespace vofdem
     c.gravity                = gravity;
     c.stress_form            = !laplacian_form;
     c.unit_void_fraction     = void_fraction.is_constant() && void_fraction.constant() == 1;
+    for (const auto &[id, type] : boundary_types)
+      if (type == FluidBoundary::no_slip || type == FluidBoundary::weak_no_slip)
+        c.walls.push_back(id);
+      else if (type == FluidBoundary::velocity || type == FluidBoundary::superficial)
+        c.inflows.push_back(id);
     return c;
   }
 

@@ -178,12 +178,19 @@ namespace vofdem
     if (type != boundary_types.end() && type->second == FluidBoundary::weak_no_slip)
       {
         const std::string name = context.boundaries.names.at(id);
-        throw InputError("`Boundary = " + name + "` in `" + where +
-                         "` has `Fluid = weak no-slip`: forces are measured on `no-slip` "
+        throw InputError("Boundary '" + name + "' (`" + where +
+                         "`) has `Fluid = weak no-slip`: forces are measured on `no-slip` "
                          "boundaries only; set `Fluid = no-slip` in `subsection Boundary "
                          "conditions / subsection " +
                          name + "`.");
       }
+    // One boundary's force is kept (its dofs with each mesh): two postprocessors asking for
+    // two boundaries would read one's force as the other's.
+    if (force_boundary != numbers::invalid_boundary_id && force_boundary != id)
+      throw InputError("The force is measured on one boundary per scene: '" +
+                       context.boundaries.names.at(force_boundary) + "' is measured already, '" +
+                       context.boundaries.names.at(id) + "' of `" + where +
+                       "` cannot be too; name the same boundary.");
     force_boundary = id;
   }
 

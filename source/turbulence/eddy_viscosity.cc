@@ -55,12 +55,14 @@ namespace vofdem
       prm.enter_subsection("Turbulence");
       prm.declare_entry("Model",
                         "none",
-                        Patterns::Selection("none|mixing-length|smagorinsky"),
+                        Patterns::Selection("none|mixing-length|smagorinsky|k-omega-sst"),
                         "`none`: mu_t = 0 (no work, no fields). `mixing-length`: Prandtl's "
                         "mu_t = rho l^2 |S| with l = `Mixing length`. `smagorinsky`: the "
                         "same with l = `Smagorinsky constant` times the cell size. |S| = "
-                        "sqrt(2 S:S) per cell from the last step's velocity; mu_eff = mu + "
-                        "mu_t enters the fluid's viscous term (needs `Viscous term = stress`).");
+                        "sqrt(2 S:S) per cell from the last step's velocity. `k-omega-sst`: "
+                        "Menter's 2003 SST, two transported fields (subsection k-omega SST). "
+                        "mu_eff = mu + mu_t enters the fluid's viscous term (needs `Viscous "
+                        "term = stress`).");
       prm.declare_entry("Smagorinsky constant",
                         "0.17",
                         Patterns::Double(0.),
@@ -78,9 +80,9 @@ namespace vofdem
     enabled(ParameterHandler &prm)
     {
       prm.enter_subsection("Turbulence");
-      const bool on = prm.get("Model") != "none";
+      const std::string model = prm.get("Model");
       prm.leave_subsection();
-      return on;
+      return model == "mixing-length" || model == "smagorinsky";
     }
 
     EddyViscosity(const SimulationContext<dim> &context)

@@ -124,6 +124,10 @@ namespace vofdem
       bool                   stress_form = true;
       /** `subsection Void fraction` of the fluid is the constant 1 (no prescribed alpha_f). */
       bool unit_void_fraction = true;
+      /** The boundaries where the velocity is zero (`no-slip`, `weak no-slip`) and where it is
+          prescribed (`velocity`, `superficial velocity`), for the turbulence's walls and
+          inlets. */
+      std::vector<unsigned int> walls, inflows;
     };
 
     virtual Constants
