@@ -214,6 +214,10 @@ vofdem_reference_test(turbulence/turbulent_channel_shipped PRM ../prm/turbulent-
 vofdem_reference_test(turbulence/sst_sudden_start PRM scenes/turbulence_sst_sudden_start.prm
   CHECKS "turbulence_clipped_nodes<=0,turbulent_kinetic_energy_min>=0,specific_dissipation_rate_min>=0.5,eddy_viscosity_max>=0,turbulent_kinetic_energy_max=0.015:1e-12")
 vofdem_restart_test(turbulence/sst_restart_np1 PRM scenes/turbulence_sst_restart.prm RANKS 1 SPLIT_STEP 10)
+vofdem_reference_test(turbulence/sst_3d PRM scenes/turbulence_sst_3d.prm
+  CHECKS "turbulence_clipped_nodes<=0,turbulent_kinetic_energy_min>=0,specific_dissipation_rate_min>=0.5,eddy_viscosity_max=0.00109217986915785:1e-6")
+vofdem_reference_test(turbulence/sst_3d_np2 PRM scenes/turbulence_sst_3d.prm RANKS 2
+  CHECKS "turbulence_clipped_nodes<=0,turbulent_kinetic_energy_min>=0,specific_dissipation_rate_min>=0.5,eddy_viscosity_max=0.00109217986915785:1e-6")
 # The Taylor-Green vortex in a doubly periodic box (BDF2, Q2/Q1): convection and pressure
 # across the periodic faces. Observed orders of levels 4 -> 5 at t = 1: velocity 4.0, pressure
 # 2.1; the kinetic energy at t = 1 is pi^2 exp(-0.2) = 8.08055 within 5e-4 at 16 x 16 cells
