@@ -106,6 +106,7 @@ vofdem_error_test(bad_input/periodic_pair_twice PRM bad_input/periodic_pair_twic
 vofdem_error_test(bad_input/turbulence_without_fluid PRM bad_input/turbulence_without_fluid.prm MESSAGE "`Model` in `subsection Turbulence` needs the fluid")
 vofdem_error_test(bad_input/turbulence_laplacian PRM bad_input/turbulence_laplacian.prm MESSAGE "`Viscous term = laplacian`" "use `Viscous term = stress`")
 vofdem_error_test(bad_input/turbulence_smagorinsky_zero PRM bad_input/turbulence_smagorinsky_zero.prm MESSAGE "`Smagorinsky constant` in `subsection Turbulence` must be > 0")
+vofdem_error_test(bad_input/turbulence_van_driest_zero PRM bad_input/turbulence_van_driest_zero.prm MESSAGE "`Van Driest constant` in `subsection Turbulence` must be > 0")
 vofdem_error_test(bad_input/sst_without_fluid PRM bad_input/sst_without_fluid.prm MESSAGE "`Model = k-omega-sst` in `subsection Turbulence` needs the fluid")
 vofdem_error_test(bad_input/sst_negative_constant PRM bad_input/sst_negative_constant.prm MESSAGE "`beta_star` in `subsection Turbulence / subsection k-omega SST / subsection Model constants` must be > 0")
 vofdem_error_test(bad_input/sst_variable_viscosity PRM bad_input/sst_variable_viscosity.prm MESSAGE "takes a fluid of constant density and viscosity")

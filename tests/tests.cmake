@@ -196,6 +196,15 @@ vofdem_reference_test(turbulence/bed_shear_stress_transient PRM scenes/turbulenc
 # bed's force L rho (nu + nu_t) gamma = 1.180625e-3 (laminar 1e-3).
 vofdem_reference_test(turbulence/smagorinsky_couette PRM scenes/turbulence_smagorinsky_couette.prm
   CHECKS "force_x=1.180625e-3:1e-12,eddy_viscosity_max=1.80625e-4:1e-12")
+# `Wall damping = van Driest`: the same flow at U = 10 m/s on 8 x 8 cells, nu_t = (C_s Delta
+# (1 - exp(-y+/A+)))^2 gamma per row, u_tau from the bed's du/dy: the fixed point of the rows
+# (tests/scripts/smagorinsky_van_driest_couette.py; undamped 4.515625e-4 and 1.4515625e-2),
+# on 1 and 2 ranks (the wall faces and their u_tau gathered across the ranks).
+set(_van_driest "force_x=1.0952343715552398e-2:1e-11,eddy_viscosity_max=1.9982646578496405e-4:1e-11")
+vofdem_reference_test(turbulence/smagorinsky_van_driest PRM scenes/turbulence_smagorinsky_van_driest.prm
+  CHECKS "${_van_driest}")
+vofdem_reference_test(turbulence/smagorinsky_van_driest_np2 PRM scenes/turbulence_smagorinsky_van_driest.prm
+  RANKS 2 CHECKS "${_van_driest}")
 # `Model = k-omega-sst`: the wall-resolved channel at Re_tau = 395 (steady, half the channel)
 # against the DNS of Moser, Kim & Mansour (C_f = 6.50e-3 within 5 %; 6.384e-3 at these 48
 # cells, the discrete value to 1e-5 too: 1 and 2 ranks differ by 2e-6, the steady cycles by 5e-6 from 60 to 120), on 1 and 2 ranks; the shipped scene (96 cells:

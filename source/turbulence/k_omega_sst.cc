@@ -46,6 +46,7 @@
 #include <vofdem/core/time_state.h>
 #include <vofdem/fluid/fluid_solver.h>
 
+#include "wall_distance.h"
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -59,37 +60,6 @@ namespace vofdem
   namespace
   {
     const std::string where = "subsection Turbulence / subsection k-omega SST";
-
-    /** Distance from p to the segment [a, b]. */
-    template <int dim>
-    double
-    segment_distance(const Point<dim> &p, const Point<dim> &a, const Point<dim> &b)
-    {
-      const Tensor<1, dim> ab = b - a;
-      const double         l2 = ab * ab;
-      const double         s  = l2 > 0 ? std::clamp(((p - a) * ab) / l2, 0., 1.) : 0.;
-      return (p - (a + s * ab)).norm();
-    }
-
-    /** Distance from p to the triangle (a, b, c) in 3D (the closest point by regions). */
-    double
-    triangle_distance(const Point<3> &p, const Point<3> &a, const Point<3> &b, const Point<3> &c)
-    {
-      const Tensor<1, 3> n  = cross_product_3d(b - a, c - a);
-      const double       n2 = n * n;
-      if (n2 > 0)
-        {
-          // The projection onto the plane, if it lies inside (barycentric coordinates >= 0).
-          const Point<3> q = p - ((p - a) * n / n2) * n;
-          const double   u = (cross_product_3d(c - b, q - b) * n) / n2;
-          const double   v = (cross_product_3d(a - c, q - c) * n) / n2;
-          const double   w = 1 - u - v;
-          if (u >= 0 && v >= 0 && w >= 0)
-            return (p - q).norm();
-        }
-      return std::min(
-        {segment_distance(p, a, b), segment_distance(p, b, c), segment_distance(p, c, a)});
-    }
   } // namespace
 
   /**
@@ -741,14 +711,12 @@ namespace vofdem
       std::vector<double> faces;
       for (const auto &part : all)
         faces.insert(faces.end(), part.begin(), part.end());
-      const unsigned int per_face = nv * dim;
-      const unsigned int n_faces  = faces.size() / per_face;
-      const auto         vertex   = [&](const unsigned int face, const unsigned int v) {
-        Point<dim> p;
+      const unsigned int      per_face = nv * dim;
+      const unsigned int      n_faces  = faces.size() / per_face;
+      std::vector<Point<dim>> vertices(n_faces * nv);
+      for (unsigned int i = 0; i < vertices.size(); ++i)
         for (unsigned int d = 0; d < dim; ++d)
-          p[d] = faces[face * per_face + v * dim + d];
-        return p;
-      };
+          vertices[i][d] = faces[i * dim + d];
       std::map<types::global_dof_index, Point<dim>> points;
       DoFTools::map_dofs_to_support_points(context.mapping, dof_handler, points);
       Vector owned_distance(owned, context.mpi_communicator);
@@ -757,16 +725,7 @@ namespace vofdem
           {
             double best = n_faces == 0 ? 1e30 : std::numeric_limits<double>::max();
             for (unsigned int face = 0; face < n_faces; ++face)
-              {
-                double d;
-                if constexpr (dim == 2)
-                  d = segment_distance(p, vertex(face, 0), vertex(face, 1));
-                else
-                  d = std::min(
-                    triangle_distance(p, vertex(face, 0), vertex(face, 1), vertex(face, 3)),
-                    triangle_distance(p, vertex(face, 0), vertex(face, 3), vertex(face, 2)));
-                best = std::min(best, d);
-              }
+              best = std::min(best, internal::face_distance(p, &vertices[face * nv]));
             owned_distance[dof] = best;
           }
       owned_distance.compress(VectorOperation::insert);
