@@ -223,6 +223,9 @@ vofdem_reference_test(turbulence/turbulent_channel_shipped PRM ../prm/turbulent-
 vofdem_reference_test(turbulence/sst_sudden_start PRM scenes/turbulence_sst_sudden_start.prm
   CHECKS "turbulence_clipped_nodes<=0,turbulent_kinetic_energy_min>=0,specific_dissipation_rate_min>=0.5,eddy_viscosity_max>=0,turbulent_kinetic_energy_max=0.015:1e-12")
 vofdem_restart_test(turbulence/sst_restart_np1 PRM scenes/turbulence_sst_restart.prm RANKS 1 SPLIT_STEP 10)
+set(_sst_amr "turbulence_clipped_nodes<=0,turbulent_kinetic_energy_min>=0,cells=610:0,eddy_viscosity_max=0.002340853381011:1e-6")
+vofdem_reference_test(turbulence/sst_amr PRM scenes/turbulence_sst_amr.prm CHECKS "${_sst_amr}")
+vofdem_reference_test(turbulence/sst_amr_np2 PRM scenes/turbulence_sst_amr.prm RANKS 2 CHECKS "${_sst_amr}")
 vofdem_reference_test(turbulence/sst_3d PRM scenes/turbulence_sst_3d.prm
   CHECKS "turbulence_clipped_nodes<=0,turbulent_kinetic_energy_min>=0,specific_dissipation_rate_min>=0.5,eddy_viscosity_max=0.00109217986915785:1e-6")
 vofdem_reference_test(turbulence/sst_3d_np2 PRM scenes/turbulence_sst_3d.prm RANKS 2
