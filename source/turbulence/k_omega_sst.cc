@@ -460,8 +460,8 @@ namespace vofdem
     }
 
     /**
-     * One backward-Euler step (or, in steady cycles, one steady solve) of k (`for_k`) or
-     * omega, the other field and the velocity fixed at their latest values.
+     * One backward-Euler step (in steady cycles: of the local pseudo time step c / omega) of
+     * omega (`for_omega`) or k, the other field and the velocity fixed at their latest values.
      */
     void
     solve(const bool for_omega)
