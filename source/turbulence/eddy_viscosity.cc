@@ -27,7 +27,7 @@
 #include <vofdem/core/time_state.h>
 #include <vofdem/fluid/fluid_solver.h>
 
-#include "wall_distance.h"
+#include "turbulence_tools.h"
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -166,7 +166,7 @@ namespace vofdem
           nu_f  = c.viscosity / c.density;
           walls = c.walls;
         }
-      fluid->add_coefficient_source(std::make_shared<Source>(nu_t));
+      fluid->add_coefficient_source(std::make_shared<internal::CellEddyViscosity<dim>>(nu_t));
     }
 
     void
@@ -222,8 +222,7 @@ namespace vofdem
     bool
     is_wall(const Cell &cell, const unsigned int f) const
     {
-      return cell->face(f)->at_boundary() &&
-             std::find(walls.begin(), walls.end(), cell->face(f)->boundary_id()) != walls.end();
+      return internal::on_boundary(cell, f, walls);
     }
 
     /** The wall faces of every rank (all gathered, in rank order and each rank's order of
@@ -232,24 +231,9 @@ namespace vofdem
     void
     find_nearest_walls()
     {
-      const unsigned int  nv = GeometryInfo<dim>::vertices_per_face;
-      std::vector<double> mine;
-      for (const auto &cell : context.triangulation.active_cell_iterators())
-        if (cell->is_locally_owned() && cell->at_boundary())
-          for (const auto f : cell->face_indices())
-            if (is_wall(cell, f))
-              for (unsigned int v = 0; v < nv; ++v)
-                for (unsigned int d = 0; d < dim; ++d)
-                  mine.push_back(cell->face(f)->vertex(v)[d]);
-      std::vector<Point<dim>> vertices;
-      for (const auto &part : Utilities::MPI::all_gather(context.mpi_communicator, mine))
-        for (unsigned int i = 0; i < part.size() / dim; ++i)
-          {
-            Point<dim> p;
-            for (unsigned int d = 0; d < dim; ++d)
-              p[d] = part[i * dim + d];
-            vertices.push_back(p);
-          }
+      const unsigned int            nv = GeometryInfo<dim>::vertices_per_face;
+      const std::vector<Point<dim>> vertices =
+        internal::gather_wall_faces(context.triangulation, walls, context.mpi_communicator);
       const unsigned int n_faces = vertices.size() / nv;
       check_input(n_faces > 0,
                   "`Wall damping = van Driest` in `subsection Turbulence` needs a wall, a "
@@ -316,29 +300,6 @@ namespace vofdem
         all.insert(all.end(), part.begin(), part.end());
       return all;
     }
-
-    /** mu_t = rho nu_t of the cell added to the viscosity at the cell's points (after the
-        mixture's density, which the phase fraction's source sets before). */
-    class Source : public CoefficientSource<dim>
-    {
-    public:
-      Source(const std::vector<double> &nu_t)
-          : nu_t(nu_t)
-      {}
-
-      void
-      fill(const unsigned int             active_cell_index,
-           const std::vector<Point<dim>> &points,
-           FluidCoefficients<dim>        &coefficients) const override
-      {
-        const double nu = nu_t[active_cell_index];
-        for (unsigned int q = 0; q < points.size(); ++q)
-          coefficients.viscosity[q] += coefficients.density[q] * nu;
-      }
-
-    private:
-      const std::vector<double> &nu_t;
-    };
 
     void
     update()

@@ -46,7 +46,7 @@
 #include <vofdem/core/time_state.h>
 #include <vofdem/fluid/fluid_solver.h>
 
-#include "wall_distance.h"
+#include "turbulence_tools.h"
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -245,7 +245,7 @@ namespace vofdem
       nu      = c.viscosity / c.density;
       walls   = c.walls;
       inflows = c.inflows;
-      fluid->add_coefficient_source(std::make_shared<Source>(nu_t_cell));
+      fluid->add_coefficient_source(std::make_shared<internal::CellEddyViscosity<dim>>(nu_t_cell));
     }
 
     void
@@ -400,28 +400,6 @@ namespace vofdem
   private:
     using Vector   = TrilinosWrappers::MPI::Vector;
     using Transfer = parallel::distributed::SolutionTransfer<dim, Vector>;
-
-    /** mu_t = rho nu_t of the cell, added to the viscosity at the cell's points. */
-    class Source : public CoefficientSource<dim>
-    {
-    public:
-      Source(const std::vector<double> &nu_t)
-          : nu_t(nu_t)
-      {}
-
-      void
-      fill(const unsigned int             active_cell_index,
-           const std::vector<Point<dim>> &points,
-           FluidCoefficients<dim>        &coefficients) const override
-      {
-        const double nu = nu_t[active_cell_index];
-        for (unsigned int q = 0; q < points.size(); ++q)
-          coefficients.viscosity[q] += coefficients.density[q] * nu;
-      }
-
-    private:
-      const std::vector<double> &nu_t;
-    };
 
     /** What the SST needs at one point of a cell. */
     struct PointState
@@ -644,9 +622,7 @@ namespace vofdem
           for (const auto &cell : dof_handler.active_cell_iterators())
             if ((cell->is_locally_owned() || cell->is_ghost()) && cell->at_boundary())
               for (const auto f : cell->face_indices())
-                if (cell->face(f)->at_boundary() &&
-                    std::find(inflows.begin(), inflows.end(), cell->face(f)->boundary_id()) !=
-                      inflows.end())
+                if (internal::on_boundary(cell, f, inflows))
                   {
                     const typename DoFHandler<dim, dim>::active_cell_iterator
                       fluid_cell(&context.triangulation, cell->level(), cell->index(), &fluid_dofs);
@@ -677,8 +653,7 @@ namespace vofdem
       for (const auto &cell : dof_handler.active_cell_iterators())
         if ((cell->is_locally_owned() || cell->is_ghost()) && cell->at_boundary())
           for (const auto f : cell->face_indices())
-            if (cell->face(f)->at_boundary() &&
-                std::find(walls.begin(), walls.end(), cell->face(f)->boundary_id()) != walls.end())
+            if (internal::on_boundary(cell, f, walls))
               {
                 const double y1    = cell->measure() / cell->face(f)->measure();
                 const double value = 60 * nu / (beta1 * y1 * y1);
@@ -697,26 +672,10 @@ namespace vofdem
     void
     compute_wall_distance()
     {
-      std::vector<double> mine;
-      const unsigned int  nv = GeometryInfo<dim>::vertices_per_face;
-      for (const auto &cell : context.triangulation.active_cell_iterators())
-        if (cell->is_locally_owned() && cell->at_boundary())
-          for (const auto f : cell->face_indices())
-            if (cell->face(f)->at_boundary() &&
-                std::find(walls.begin(), walls.end(), cell->face(f)->boundary_id()) != walls.end())
-              for (unsigned int v = 0; v < nv; ++v)
-                for (unsigned int d = 0; d < dim; ++d)
-                  mine.push_back(cell->face(f)->vertex(v)[d]);
-      const auto          all = Utilities::MPI::all_gather(context.mpi_communicator, mine);
-      std::vector<double> faces;
-      for (const auto &part : all)
-        faces.insert(faces.end(), part.begin(), part.end());
-      const unsigned int      per_face = nv * dim;
-      const unsigned int      n_faces  = faces.size() / per_face;
-      std::vector<Point<dim>> vertices(n_faces * nv);
-      for (unsigned int i = 0; i < vertices.size(); ++i)
-        for (unsigned int d = 0; d < dim; ++d)
-          vertices[i][d] = faces[i * dim + d];
+      const unsigned int            nv = GeometryInfo<dim>::vertices_per_face;
+      const std::vector<Point<dim>> vertices =
+        internal::gather_wall_faces(context.triangulation, walls, context.mpi_communicator);
+      const unsigned int                            n_faces = vertices.size() / nv;
       std::map<types::global_dof_index, Point<dim>> points;
       DoFTools::map_dofs_to_support_points(context.mapping, dof_handler, points);
       Vector owned_distance(owned, context.mpi_communicator);
