@@ -226,6 +226,13 @@ vofdem_restart_test(turbulence/sst_restart_np1 PRM scenes/turbulence_sst_restart
 set(_sst_amr "turbulence_clipped_nodes<=0,turbulent_kinetic_energy_min>=0,cells=610:0,eddy_viscosity_max=0.002340853381011:1e-6")
 vofdem_reference_test(turbulence/sst_amr PRM scenes/turbulence_sst_amr.prm CHECKS "${_sst_amr}")
 vofdem_reference_test(turbulence/sst_amr_np2 PRM scenes/turbulence_sst_amr.prm RANKS 2 CHECKS "${_sst_amr}")
+# The SST with the free surface: a still water surface stays still (no spurious velocity,
+# the water volume kept) and the interface damping takes nu_t at the surface from 1e-4 to
+# 2.1e-5 m^2/s in 0.5 s (without it: 9.9e-5; without the outlet's hydrostatic `Fluid
+# pressure` the water runs out at 31 m/s).
+set(_sst_still "max_velocity<=1e-6,water_volume=0.04:1e-9,turbulence_clipped_nodes<=0,turbulent_kinetic_energy_min>=0,eddy_viscosity_surface_max=2.142e-5:0.01")
+vofdem_reference_test(turbulence/sst_still_surface PRM scenes/turbulence_sst_still_surface.prm CHECKS "${_sst_still}")
+vofdem_reference_test(turbulence/sst_still_surface_np2 PRM scenes/turbulence_sst_still_surface.prm RANKS 2 CHECKS "${_sst_still}")
 vofdem_reference_test(turbulence/sst_3d PRM scenes/turbulence_sst_3d.prm
   CHECKS "turbulence_clipped_nodes<=0,turbulent_kinetic_energy_min>=0,specific_dissipation_rate_min>=0.5,eddy_viscosity_max=0.00109217986915785:1e-6")
 vofdem_reference_test(turbulence/sst_3d_np2 PRM scenes/turbulence_sst_3d.prm RANKS 2

@@ -77,8 +77,31 @@ namespace vofdem
     return function;
   }
 
+  template <int dim>
+  std::unique_ptr<dealii::FunctionParser<dim>>
+  parse_expression(const std::string &expression, const std::string &where)
+  {
+    const std::string variables = dim == 2 ? "x,y,t" : "x,y,z,t";
+    auto              function  = std::make_unique<dealii::FunctionParser<dim>>(1);
+    try
+      {
+        function->initialize(variables, expression, {{"pi", M_PI}}, true);
+        function->value(dealii::Point<dim>());
+      }
+    catch (const std::exception &e)
+      {
+        throw InputError(where + " cannot be parsed: '" + expression +
+                         "' (a number, or an expression in " + variables + ").");
+      }
+    return function;
+  }
+
   template std::unique_ptr<dealii::FunctionParser<2>>
   parse_function<2>(dealii::ParameterHandler &, const unsigned int, const std::string &);
   template std::unique_ptr<dealii::FunctionParser<3>>
   parse_function<3>(dealii::ParameterHandler &, const unsigned int, const std::string &);
+  template std::unique_ptr<dealii::FunctionParser<2>>
+  parse_expression<2>(const std::string &, const std::string &);
+  template std::unique_ptr<dealii::FunctionParser<3>>
+  parse_expression<3>(const std::string &, const std::string &);
 } // namespace vofdem

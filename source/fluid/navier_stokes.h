@@ -366,7 +366,9 @@ namespace vofdem
     double       max_cfl         = 0;
     double       grad_div        = 0;
     double       nitsche_penalty = 10;
-    bool         has_weak_walls  = false;
+    /** beta of the backflow term on `pressure` and `outflow` boundaries. */
+    double backflow       = 0;
+    bool   has_weak_walls = false;
 
     // Physics.
     Coefficient<dim> density, viscosity, void_fraction, exchange, particle_velocity, body_force;
@@ -381,9 +383,11 @@ namespace vofdem
     // Boundaries.
     std::map<dealii::types::boundary_id, FluidBoundary> boundary_types;
     std::map<dealii::types::boundary_id, std::unique_ptr<dealii::FunctionParser<dim>>>
-                                                 boundary_velocity;
-    std::map<dealii::types::boundary_id, double> boundary_pressure;
-    bool                                         pin_pressure = true;
+      boundary_velocity;
+    /** p* of `pressure` boundaries, functions of x and t (`Fluid pressure`). */
+    std::map<dealii::types::boundary_id, std::unique_ptr<dealii::FunctionParser<dim>>>
+         boundary_pressure;
+    bool pin_pressure = true;
 
     // Solvers.
     bool         newton               = true;

@@ -364,12 +364,14 @@ namespace vofdem
         if (cell->face(face)->at_boundary() &&
             boundary_pressure.count(cell->face(face)->boundary_id()) == 1)
           {
-            const double p0 = boundary_pressure.at(cell->face(face)->boundary_id());
+            auto &p_function = *boundary_pressure.at(cell->face(face)->boundary_id());
             fe_face_values.reinit(cell, face);
             void_fraction.set_time(context.time.time);
+            p_function.set_time(context.time.time);
             for (unsigned int q = 0; q < fe_face_values.n_quadrature_points; ++q)
               {
                 const double alpha = void_fraction.value(fe_face_values.quadrature_point(q));
+                const double p0    = p_function.value(fe_face_values.quadrature_point(q));
                 for (unsigned int i = 0; i < n_dofs; ++i)
                   local_rhs(i) -=
                     p0 * alpha *
@@ -377,6 +379,47 @@ namespace vofdem
                     fe_face_values.JxW(q);
               }
           }
+
+    // Backflow term of `pressure` and `outflow` faces (Esmaily-Moghadam et al. 2011): the
+    // traction gets beta rho alpha m u with m = min(u.n, 0), so the residual -beta rho alpha
+    // m (u . v); its exact Jacobian -beta rho alpha (m phi_j + [m < 0] (phi_j . n) u) . phi_i.
+    if (backflow > 0 && cell->at_boundary())
+      for (const auto face : cell->face_indices())
+        {
+          if (!cell->face(face)->at_boundary())
+            continue;
+          const auto type = boundary_types.find(cell->face(face)->boundary_id());
+          if (type == boundary_types.end() ||
+              (type->second != FluidBoundary::pressure && type->second != FluidBoundary::outflow))
+            continue;
+          fe_face_values.reinit(cell, face);
+          auto &phi = sd.phi;
+          for (unsigned int q = 0; q < fe_face_values.n_quadrature_points; ++q)
+            {
+              Tensor<1, dim> uq;
+              for (unsigned int i = 0; i < n_dofs; ++i)
+                {
+                  phi[i] = fe_face_values[velocities].value(i, q);
+                  uq += sd.local_present(i) * phi[i];
+                }
+              const Tensor<1, dim> &n = fe_face_values.normal_vector(q);
+              const double          m = std::min(uq * n, 0.);
+              if (m == 0)
+                continue;
+              fill_coefficients(cell, {fe_face_values.quadrature_point(q)});
+              const double c = backflow * coefficients.density[0] * coefficients.void_fraction[0] *
+                               fe_face_values.JxW(q);
+              for (unsigned int i = 0; i < n_dofs; ++i)
+                {
+                  local_rhs(i) += c * m * (uq * phi[i]);
+                  if (!matrix)
+                    continue;
+                  for (unsigned int j = 0; j < n_dofs; ++j)
+                    local_matrix(i, j) -=
+                      c * (m * (phi[j] * phi[i]) + (phi[j] * n) * (uq * phi[i]));
+                }
+            }
+        }
 
     // `weak no-slip` faces (Nitsche): u.n = 0 is a constraint, so the test functions are
     // tangential there and the terms act on the tangential velocity. Residual

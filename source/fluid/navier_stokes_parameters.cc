@@ -58,6 +58,16 @@ namespace vofdem
                       Patterns::Double(0),
                       "gamma (Pa s) of the grad-div term gamma (div(alpha u) + d alpha/dt, "
                       "div v) for Taylor-Hood elements (equal order has its own LSIC term).");
+    prm.declare_entry("Backflow stabilization",
+                      "0",
+                      Patterns::Double(0.),
+                      "beta >= 0 of the backflow term on `pressure` and `outflow` boundaries "
+                      "(Esmaily-Moghadam et al. 2011): the traction gets beta rho alpha "
+                      "min(u.n, 0) u, which takes out the kinetic energy that fluid entering "
+                      "through the boundary brings in (beta >= 1/2 bounds it; 1 is usual). "
+                      "Zero where the flow leaves, so outflows stay consistent. For flows that "
+                      "come back in through an open boundary (the air above a free-surface "
+                      "outlet); 0 turns it off.");
     prm.declare_entry("Weak no-slip penalty",
                       "10",
                       Patterns::Double(),
@@ -197,8 +207,11 @@ namespace vofdem
       "boundary when `subsection Fluid` is enabled.");
     prm.declare_entry("Fluid pressure",
                       "0",
-                      Patterns::Double(),
-                      "p* of a `pressure` boundary (Pa).");
+                      Patterns::Anything(),
+                      "p* of a `pressure` boundary (Pa): a number, or an expression in x, y(, z) "
+                      "and t (pi predefined), e.g. the hydrostatic outlet of a free surface at "
+                      "level h with rho_ref = rho_water, x_ref on the outlet at y = h: `y > h ? "
+                      "(rho_water - rho_air) g (y - h) : 0` written with numbers.");
     prm.enter_subsection("Fluid velocity");
     declare_function(prm,
                      dim == 2 ? "0; 0" : "0; 0; 0",
@@ -234,6 +247,7 @@ namespace vofdem
     laplacian_form  = prm.get("Viscous term") == "laplacian";
     grad_div        = prm.get_double("Grad-div coefficient");
     nitsche_penalty = prm.get_double("Weak no-slip penalty");
+    backflow        = prm.get_double("Backflow stabilization");
     check_input(nitsche_penalty > 0,
                 "`Weak no-slip penalty` in `subsection Fluid` must be > 0 (it is " +
                   prm.get("Weak no-slip penalty") + "); 10 is a safe value.");
@@ -358,7 +372,8 @@ namespace vofdem
             prm.leave_subsection();
           }
         if (t == FluidBoundary::pressure)
-          boundary_pressure[id] = prm.get_double("Fluid pressure");
+          boundary_pressure[id] =
+            parse_expression<dim>(prm.get("Fluid pressure"), "`Fluid pressure` in `" + here + "`");
         if (t == FluidBoundary::outflow || t == FluidBoundary::pressure)
           pin_pressure = false;
         if (t == FluidBoundary::weak_no_slip)

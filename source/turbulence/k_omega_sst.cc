@@ -45,6 +45,7 @@
 #include <vofdem/core/statistics.h>
 #include <vofdem/core/time_state.h>
 #include <vofdem/fluid/fluid_solver.h>
+#include <vofdem/fluid/phase_fields.h>
 
 #include "turbulence_tools.h"
 #include <algorithm>
@@ -114,6 +115,15 @@ namespace vofdem
                         "`Method = steady`: each solve of k and omega is a backward-Euler step "
                         "of the local pseudo time step c / omega (c this factor; large is "
                         "Picard's iteration, which can fall to the laminar k = 0; 1-100).");
+      prm.declare_entry("Interface damping factor",
+                        "10",
+                        Patterns::Double(0.),
+                        "B of Egorov's damping at a free surface (with `subsection VOF`): in "
+                        "a cell where alpha_1 jumps by da to a face neighbour, omega gets the "
+                        "source da beta1 omega_i^2, omega_i = 6 B nu / (beta1 dn^2), dn the "
+                        "cell's size: omega is held near the value of a wall at dn, so that "
+                        "the surface does not make turbulence of its velocity jump. 0 turns it "
+                        "off.");
       prm.declare_entry("Linear solver tolerance",
                         "1e-10",
                         Patterns::Double(0.),
@@ -173,6 +183,7 @@ namespace vofdem
       steady_iterations = prm.get_integer("Steady iterations");
       tolerance         = prm.get_double("Linear solver tolerance");
       pseudo_factor     = prm.get_double("Steady pseudo time step");
+      damping_factor    = prm.get_double("Interface damping factor");
       check_input(pseudo_factor > 0, "`Steady pseudo time step` in `" + where + "` must be > 0.");
       check_input(length_scale > 0, "`Inlet length scale` in `" + where + "` must be > 0 (m).");
       check_input(ratio_limit > 0, "`Eddy viscosity ratio limit` in `" + where + "` must be > 0.");
@@ -234,15 +245,22 @@ namespace vofdem
                   "`Model = k-omega-sst` in `subsection Turbulence` makes the viscosity vary, "
                   "which `Viscous term = laplacian` of `subsection Fluid` cannot take: use "
                   "`Viscous term = stress`.");
-      check_input(c.has_constant_density && c.has_constant_viscosity,
+      mixture = context.template find<MixtureSource<dim>>();
+      check_input(mixture != nullptr || (c.has_constant_density && c.has_constant_viscosity),
                   "`Model = k-omega-sst` in `subsection Turbulence` takes a fluid of constant "
-                  "density and viscosity for now (`Function expression` of `subsection Fluid / "
-                  "subsection Density` and `Viscosity` plain numbers; not with the free "
-                  "surface yet).");
+                  "density and viscosity, or the water and air of `subsection VOF` "
+                  "(`Function expression` of `subsection Fluid / subsection Density` and "
+                  "`Viscosity` plain numbers).");
       check_input(c.unit_void_fraction,
                   "`Model = k-omega-sst` in `subsection Turbulence` does not take a prescribed "
                   "`subsection Void fraction` of the fluid yet.");
-      nu      = c.viscosity / c.density;
+      if (mixture != nullptr)
+        {
+          phases = mixture->phases();
+          nu     = phases.mu_water / phases.rho_water;
+        }
+      else
+        nu = c.viscosity / c.density;
       walls   = c.walls;
       inflows = c.inflows;
       fluid->add_coefficient_source(std::make_shared<internal::CellEddyViscosity<dim>>(nu_t_cell));
@@ -310,6 +328,7 @@ namespace vofdem
       limited              = 0;
       iterations           = 0;
       const unsigned int n = context.time.steady ? steady_iterations : 1;
+      update_cell_properties();
       for (unsigned int i = 0; i < n; ++i)
         {
           solve(true);
@@ -377,6 +396,16 @@ namespace vofdem
       statistics.add("turbulence_limited_cells",
                      Utilities::MPI::sum(static_cast<double>(limited), comm));
       statistics.add("turbulence_iterations", iterations);
+      if (mixture != nullptr)
+        {
+          // nu_t in the cells at the free surface (alpha_1 jumps by more than 1/2 to a face
+          // neighbour): what the interface damping acts on
+          double surface = 0;
+          for (unsigned int c = 0; c < interface_jump.size(); ++c)
+            if (interface_jump[c] > 0.5)
+              surface = std::max(surface, nu_t_cell[c]);
+          statistics.add("eddy_viscosity_surface_max", Utilities::MPI::max(surface, comm));
+        }
     }
 
     void
@@ -414,7 +443,8 @@ namespace vofdem
                 const Tensor<1, dim> &grad_k,
                 const Tensor<1, dim> &grad_omega,
                 const double          y,
-                const double          S2) const
+                const double          S2,
+                const double          nu) const
     {
       PointState s;
       s.k               = std::max(k_raw, 0.);
@@ -489,14 +519,16 @@ namespace vofdem
             fluid_values[velocity].get_function_values(u, uq);
             fluid_values[velocity].get_function_gradients(u, guq);
             cell->get_dof_values(field, old_local);
-            local     = 0;
-            local_rhs = 0;
+            const double nu        = nu_cell[cell->active_cell_index()];
+            const double interface = for_omega ? interface_source[cell->active_cell_index()] : 0.;
+            local                  = 0;
+            local_rhs              = 0;
             for (unsigned int q = 0; q < nq; ++q)
               {
-                const Tensor<2, dim> S     = 0.5 * (guq[q] + transpose(guq[q]));
-                const double         S2    = 2 * scalar_product(S, S);
-                const PointState     s     = point_state(kq[q], wq[q], gkq[q], gwq[q], yq[q], S2);
-                const double         F1    = s.F1;
+                const Tensor<2, dim> S  = 0.5 * (guq[q] + transpose(guq[q]));
+                const double         S2 = 2 * scalar_product(S, S);
+                const PointState     s  = point_state(kq[q], wq[q], gkq[q], gwq[q], yq[q], S2, nu);
+                const double         F1 = s.F1;
                 const auto           blend = [F1](const double(&c)[2]) {
                   return F1 * c[0] + (1 - F1) * c[1];
                 };
@@ -507,7 +539,7 @@ namespace vofdem
                     // beta omega^2 -> beta omega^n omega^{n+1}; gamma S^2 explicit; the cross
                     // diffusion explicit where it produces, implicit where it destroys.
                     destruction = blend(sst.beta) * s.omega;
-                    source      = blend(sst.gamma) * S2;
+                    source      = blend(sst.gamma) * S2 + interface;
                     if (s.cross >= 0)
                       source += s.cross;
                     else
@@ -630,7 +662,10 @@ namespace vofdem
                     fluid_values[velocity].get_function_values(fluid->get_solution(), un);
                     cell->get_dof_indices(indices);
                     for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
-                      if (fe.has_support_on_face(i, f) && !c.is_constrained(indices[i]))
+                      // where the fluid enters (|u| > 0: not the still air above the
+                      // water of an inlet, where k and omega are left free)
+                      if (fe.has_support_on_face(i, f) && !c.is_constrained(indices[i]) &&
+                          un[i].norm() > 0)
                         {
                           const double kin = 1.5 * std::pow(intensity * un[i].norm(), 2);
                           const double win =
@@ -709,6 +744,54 @@ namespace vofdem
       update_eddy_viscosity();
     }
 
+    /**
+     * The molecular nu of each owned cell (the mixture mu / rho of the cell's alpha_1 with
+     * the VOF, else the fluid's constant) and the interface damping's omega source (Egorov
+     * 2004): da beta1 omega_i^2 with omega_i = 6 B nu / (beta1 dn^2), da the largest jump
+     * of alpha_1 to a face neighbour (1 across a sharp surface), dn = |K|^(1/dim).
+     */
+    void
+    update_cell_properties()
+    {
+      const unsigned int n_cells = context.triangulation.n_active_cells();
+      nu_cell.assign(n_cells, nu);
+      interface_source.assign(n_cells, 0.);
+      interface_jump.assign(n_cells, 0.);
+      if (mixture == nullptr)
+        return;
+      const std::vector<double> &alpha = mixture->cell_phase_fraction();
+      const double               beta1 = sst.beta[0];
+      for (const auto &cell : context.triangulation.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            const unsigned int c   = cell->active_cell_index();
+            const double       a   = std::clamp(alpha[c], 0., 1.);
+            const double       rho = a * phases.rho_water + (1 - a) * phases.rho_air;
+            const double       mu  = a * phases.mu_water + (1 - a) * phases.mu_air;
+            nu_cell[c]             = mu / rho;
+            double jump            = 0;
+            for (const auto f : cell->face_indices())
+              {
+                if (cell->at_boundary(f))
+                  continue;
+                const auto neighbor = cell->neighbor(f);
+                if (neighbor->has_children())
+                  for (unsigned int sf = 0; sf < cell->face(f)->n_children(); ++sf)
+                    jump = std::max(
+                      jump,
+                      std::abs(alpha[cell->neighbor_child_on_subface(f, sf)->active_cell_index()] -
+                               alpha[c]));
+                else
+                  jump = std::max(jump, std::abs(alpha[neighbor->active_cell_index()] - alpha[c]));
+              }
+            jump                 = std::min(jump, 1.);
+            interface_jump[c]    = jump;
+            const double dn      = std::pow(cell->measure(), 1. / dim);
+            const double omega_i = 6 * damping_factor * nu_cell[c] / (beta1 * dn * dn);
+            interface_source[c]  = jump * beta1 * omega_i * omega_i;
+          }
+    }
+
     /** nu_t per cell for the fluid: the mean of a1 k / max(a1 omega, S F2) over the cell. */
     void
     update_eddy_viscosity()
@@ -731,6 +814,7 @@ namespace vofdem
       std::vector<Tensor<2, dim>>      guq(nq);
       const bool                       relax = context.time.steady && relax_from_last;
       nu_t_cell.resize(context.triangulation.n_active_cells(), 0.);
+      update_cell_properties();
       limited = 0;
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
@@ -745,13 +829,14 @@ namespace vofdem
             values.get_function_gradients(k, gkq);
             values.get_function_gradients(omega, gwq);
             fluid_values[velocity].get_function_gradients(u, guq);
-            double sum = 0, volume = 0;
-            bool   hit = false;
+            double       sum = 0, volume = 0;
+            bool         hit = false;
+            const double nu  = nu_cell[cell->active_cell_index()];
             for (unsigned int q = 0; q < nq; ++q)
               {
                 const Tensor<2, dim> S = 0.5 * (guq[q] + transpose(guq[q]));
                 const PointState     s =
-                  point_state(kq[q], wq[q], gkq[q], gwq[q], yq[q], 2 * scalar_product(S, S));
+                  point_state(kq[q], wq[q], gkq[q], gwq[q], yq[q], 2 * scalar_product(S, S), nu);
                 hit = hit || s.nu_t >= ratio_limit * nu;
                 sum += s.nu_t * values.JxW(q);
                 volume += values.JxW(q);
@@ -777,13 +862,21 @@ namespace vofdem
     std::map<types::global_dof_index, double> wall_omega;
     std::vector<unsigned int>                 walls, inflows;
     SSTConstants                              sst;
-    double                                    nu                = 0;
-    double                                    intensity         = 0.05;
-    double                                    length_scale      = 0.01;
-    double                                    ratio_limit       = 1e5;
-    unsigned int                              steady_iterations = 4;
-    double                                    pseudo_factor     = 10;
-    double                                    tolerance         = 1e-10;
+    /** The water's nu with the VOF (the walls' omega), else the fluid's. */
+    double                              nu      = 0;
+    const MixtureSource<dim>           *mixture = nullptr;
+    typename MixtureSource<dim>::Phases phases;
+    double                              damping_factor = 10;
+    /** nu of each owned active cell and the interface damping's source of omega (1/s^2). */
+    std::vector<double> nu_cell, interface_source;
+    /** The largest jump of alpha_1 from each owned cell to a face neighbour (0 without VOF). */
+    std::vector<double> interface_jump;
+    double              intensity         = 0.05;
+    double              length_scale      = 0.01;
+    double              ratio_limit       = 1e5;
+    unsigned int        steady_iterations = 4;
+    double              pseudo_factor     = 10;
+    double              tolerance         = 1e-10;
     /** The smallest omega (1/s): a guard of the divisions, never reached by the scheme. */
     static constexpr double              omega_floor = 1e-12;
     std::unique_ptr<FunctionParser<dim>> initial_k, initial_omega;

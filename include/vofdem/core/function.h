@@ -29,4 +29,13 @@ namespace vofdem
   parse_function(dealii::ParameterHandler &prm,
                  const unsigned int        n_components,
                  const std::string        &where);
+
+  /**
+   * A scalar function of x, y (, z) and t from one expression (a number is a constant; pi
+   * is predefined), for entries that hold a formula themselves; a syntax error is an
+   * InputError naming `where` (the entry and its subsection).
+   */
+  template <int dim>
+  std::unique_ptr<dealii::FunctionParser<dim>>
+  parse_expression(const std::string &expression, const std::string &where);
 } // namespace vofdem
