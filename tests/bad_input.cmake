@@ -111,6 +111,8 @@ vofdem_error_test(bad_input/sst_without_fluid PRM bad_input/sst_without_fluid.pr
 vofdem_error_test(bad_input/sst_negative_constant PRM bad_input/sst_negative_constant.prm MESSAGE "`beta_star` in `subsection Turbulence / subsection k-omega SST / subsection Model constants` must be > 0")
 vofdem_error_test(bad_input/fluid_pressure_not_an_expression PRM bad_input/fluid_pressure_not_an_expression.prm MESSAGE "`Fluid pressure` in `subsection Boundary conditions / subsection xmax` cannot be parsed: '2 * (y +'")
 vofdem_error_test(bad_input/fluid_backflow_negative PRM bad_input/fluid_backflow_negative.prm MESSAGE "Backflow stabilization" "-1")
+vofdem_error_test(bad_input/jet_without_stations PRM bad_input/jet_without_stations.prm MESSAGE "`Stations` in `subsection Postprocess / subsection Jet` is empty")
+vofdem_error_test(bad_input/jet_top_below_bottom PRM bad_input/jet_top_below_bottom.prm MESSAGE "`Top` in `subsection Postprocess / subsection Jet` must exceed `Bottom`")
 vofdem_error_test(bad_input/sst_variable_viscosity PRM bad_input/sst_variable_viscosity.prm MESSAGE "takes a fluid of constant density and viscosity")
 vofdem_error_test(bad_input/sst_initial_omega_zero PRM bad_input/sst_initial_omega_zero.prm MESSAGE "`subsection Initial specific dissipation rate` in `subsection Turbulence / subsection k-omega SST` must be > 0")
 vofdem_error_test(bad_input/sst_length_scale_zero PRM bad_input/sst_length_scale_zero.prm MESSAGE "`Inlet length scale` in `subsection Turbulence / subsection k-omega SST` must be > 0")

@@ -74,9 +74,10 @@ vofdem_restart_test(postprocess/scour_shift_restart PRM postprocess/scour_shift_
 # u_tau = sqrt(1.5), C_f = 2 tau_w / (rho U_b^2) = 0.12 and Re_tau = 10 sqrt(1.5) hold to the
 # solver's tolerance: measured within 3e-14 relative (1 and 2 ranks), checked at 1e-10; with
 # `forces` on the same wall (tau_w L = 6 N/m).
-set(_wall_friction "wall_shear_stress=3:1e-10,bulk_velocity=5:1e-10,friction_velocity=1.224744871391589:1e-10,friction_coefficient=0.12:1e-10,friction_reynolds_number=12.24744871391589:1e-10,force_x=6:1e-10,velocity_error_l2@1:1<=1e-11")
+set(_wall_friction "wall_shear_stress=3:1e-10,bulk_velocity=5:1e-10,friction_velocity=1.224744871391589:1e-10,friction_coefficient=0.12:1e-10,friction_reynolds_number=12.24744871391589:1e-10,force_x=6:1e-10,velocity_error_l2@1:1<=1e-11,jet_velocity_max_1=7.5:1e-10,jet_height_1=0.5:1e-12,jet_velocity_max_2=7.5:1e-10,jet_height_2=0.5:1e-12")
 # The `velocity profile` of the same run against u = 30 (y - y^2), v = 0 at 11 points (1e-12;
-# measured 1.4e-14 relative), on 1 and 2 ranks (a point on a partition boundary taken once).
+# measured 1.4e-14 relative), on 1 and 2 ranks (a point on a partition boundary taken once);
+# the `jet` (the largest |u| on vertical lines, no VOF: every point) 7.5 at the lid y = 0.5.
 vofdem_reference_test(postprocess/wall_friction_channel PRM postprocess/wall_friction_channel.prm
   CHECKS "${_wall_friction}"
   FILES "velocity_profile.csv=postprocess/wall_friction_channel.velocity_profile.csv"
