@@ -113,6 +113,13 @@ main(int argc, char **argv)
         std::cerr << "vofdem: run stopped: " << e.what() << std::endl;
       return 2;
     }
+  catch (const vofdem::LocalInputError &e)
+    {
+      std::cerr << "vofdem: error: " << e.what() << std::endl;
+      if (dealii::Utilities::MPI::n_mpi_processes(comm) > 1)
+        MPI_Abort(comm, 1);
+      return 1;
+    }
   catch (const std::exception &e)
     {
       std::cerr << "vofdem: internal error on rank "

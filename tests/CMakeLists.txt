@@ -147,7 +147,7 @@ endfunction()
 
 # A scene that must fail with EXIT_CODE and print each MESSAGE on stderr.
 function(vofdem_error_test NAME)
-  cmake_parse_arguments(T "" "PRM;RANKS;EXIT_CODE" "MESSAGE;TOUCH;FILE" ${ARGN})
+  cmake_parse_arguments(T "" "PRM;RANKS;EXIT_CODE;ENV" "MESSAGE;TOUCH;FILE" ${ARGN})
   _vofdem_default(T_RANKS 1)
   _vofdem_default(T_EXIT_CODE 1)
   _vofdem_prm(_prm ${T_PRM})
@@ -166,6 +166,10 @@ function(vofdem_error_test NAME)
       --prm ${_prm} --workdir ${CMAKE_CURRENT_BINARY_DIR}/work/${NAME} --ranks ${T_RANKS}
       --exit-code ${T_EXIT_CODE} ${_args})
   _vofdem_labels(${NAME} ${T_RANKS} quick)
+  if(T_ENV)
+    # e.g. VOFDEM_INJECT_NAN=fluid:3:1.6,0.1 (include/vofdem/core/fault_injection.h)
+    set_tests_properties(${NAME} PROPERTIES ENVIRONMENT "${T_ENV}")
+  endif()
 endfunction()
 
 

@@ -519,10 +519,29 @@ namespace vofdem
     if (!bad.empty())
       {
         std::ostringstream message;
-        message << "The run diverged at step " << time.step << " (t = " << time.time << " s): `"
-                << bad << "` is not finite. The last good checkpoint, if any, is "
-                << "kept in '" << output.directory << "' (resume with `Resume = true` after "
-                << "reducing `Time step` in `subsection Simulation control`).";
+        std::error_code    error;
+        const bool         checkpoint =
+          std::filesystem::exists(std::filesystem::path(output.directory) / "checkpoint.last",
+                                  error);
+        if (time.step == 0)
+          message << "The initial state is not finite: `" << bad << "` (t = " << time.time
+                  << " s, before any step): check the initial conditions and the functions "
+                     "of the scene.";
+        else
+          {
+            message << "The run diverged at step " << time.step << " (t = " << time.time << " s): `"
+                    << bad << "` is not finite. ";
+            if (checkpoint)
+              message << "The last good checkpoint is kept in '" << output.directory
+                      << "' (resume with `Resume = true` after ";
+            else
+              message << "No checkpoint was written yet (rerun after ";
+            if (time.steady)
+              message << "a better initial state (`Initial velocity` of `subsection Fluid`), "
+                         "or reach the steady state by a transient run).";
+            else
+              message << "reducing `Time step` in `subsection Simulation control`).";
+          }
         throw RunError(message.str());
       }
     statistics.end_row();

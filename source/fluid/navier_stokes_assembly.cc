@@ -6,10 +6,12 @@
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/vector.h>
 
+#include <vofdem/core/fault_injection.h>
 #include <vofdem/core/section_timer.h>
 
 #include "navier_stokes.h"
 #include <cmath>
+#include <limits>
 
 namespace vofdem
 {
@@ -57,6 +59,16 @@ namespace vofdem
         coefficients.particle_velocity[q]      = particle_velocity.vector_value(p);
         coefficients.force[q]                  = body_force.vector_value(p);
         coefficients.void_fraction_rate[q]     = 0;
+      }
+    // (tests of the run-time checks: VOFDEM_INJECT_NAN=fluid:<step>:<point>)
+    if (const auto &fault = NanInjection::get(); fault.at("fluid", t.step))
+      {
+        Point<dim> p;
+        for (unsigned int d = 0; d < dim && d < fault.point.size(); ++d)
+          p[d] = fault.point[d];
+        if (cell->point_inside(p))
+          for (unsigned int q = 0; q < n; ++q)
+            coefficients.force[q][0] = std::numeric_limits<double>::quiet_NaN();
       }
     if (!alpha_fixed && !t.steady)
       {

@@ -3,6 +3,7 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <vofdem/core/fault_injection.h>
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/mesh.h>
 #include <vofdem/core/section_timer.h>
@@ -10,6 +11,7 @@
 #include <vofdem/particles/grain_geometry.h>
 #include <vofdem/particles/particle_system.h>
 
+#include <limits>
 #include <sstream>
 
 namespace vofdem
@@ -134,6 +136,13 @@ namespace vofdem
               }
             if (moved)
               particle.set_location(x);
+          }
+        // (tests of the run-time checks: VOFDEM_INJECT_NAN=particles:<step>)
+        if (particle.get_id() == 0 && NanInjection::get().at("particles", context.time.step))
+          {
+            Point<dim> nan;
+            nan[0] = std::numeric_limits<double>::quiet_NaN();
+            particle.set_location(nan);
           }
         const Point<dim> &x      = particle.get_location();
         bool              finite = true;

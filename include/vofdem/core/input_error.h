@@ -27,6 +27,17 @@ namespace vofdem
     using std::runtime_error::runtime_error;
   };
 
+  /**
+   * An input error found by one rank alone in the middle of the work (a function of the
+   * scene that evaluates to NaN or infinity at some point): main() prints it from the rank
+   * that found it and stops every rank (exit status 1).
+   */
+  class LocalInputError : public std::runtime_error
+  {
+  public:
+    using std::runtime_error::runtime_error;
+  };
+
   /** Throw InputError(message) unless condition holds. */
   inline void
   check_input(const bool condition, const std::string &message)
