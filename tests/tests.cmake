@@ -256,9 +256,11 @@ vofdem_reference_test(fluid/taylor_green_energy PRM scenes/fluid_taylor_green.pr
   CHECKS "fluid_kinetic_energy=8.080548643885654:5e-4,velocity_error_l2<=0.0126")
 vofdem_restart_test(fluid/taylor_green_restart_np1 PRM scenes/fluid_taylor_green_restart.prm RANKS 1 SPLIT_STEP 4)
 # On 2 ranks with the tolerances of fluid/restart_np2 (its MUMPS solve is not bitwise
-# reproducible under load either; bit for bit in the runs so far).
+# reproducible under load either; bit for bit in most runs). The converged Newton residual
+# is round-off (1e-13 to 4e-15): under load it differed by 1.4e-16 (2 % of 4e-15), so it is
+# compared to 1e-14 absolute only.
 vofdem_restart_test(fluid/taylor_green_restart_np2 PRM scenes/fluid_taylor_green_restart.prm RANKS 2 SPLIT_STEP 6
-  TOLERANCES "-2 -r 1e-10 -a 1e-9" COLUMN_TOLERANCES "fluid_residual:-r 1e-4")
+  TOLERANCES "-2 -r 1e-10 -a 1e-9" COLUMN_TOLERANCES "fluid_residual:-r 1e300 -a 1e-14")
 vofdem_reference_test(fluid/taylor_green_energy_np2 PRM scenes/fluid_taylor_green.prm RANKS 2
   CHECKS "fluid_kinetic_energy=8.080548643885654:5e-4,velocity_error_l2<=0.0126")
 vofdem_convergence_test(fluid/mms_2d_taylor_hood PRM scenes/mms_2d.prm LEVELS "2 3 4 5"
