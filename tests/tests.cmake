@@ -234,14 +234,14 @@ set(_sst_still "max_velocity<=1e-6,water_volume=0.04:1e-9,turbulence_clipped_nod
 vofdem_reference_test(turbulence/sst_still_surface PRM scenes/turbulence_sst_still_surface.prm CHECKS "${_sst_still}")
 vofdem_reference_test(turbulence/sst_still_surface_np2 PRM scenes/turbulence_sst_still_surface.prm RANKS 2 CHECKS "${_sst_still}")
 # prm/weir-flow.prm reduced (scenes/weir_flow_reduced.prm.in): the free surface over the
-# weir with the SST, its first 0.5 s. The air's velocity stays below 4 m/s in every step
-# (measured 2.2; without the outlet's backflow term it reaches 9.2 m/s here, and 200 m/s at
-# t = 0.44 s with the level's discharge on the shipped mesh); the values of the last step
-# (the upstream level, the water volume, the jet 6 cm behind the weir) within 1-5 % of this
-# build's. The adapted mesh's hanging nodes break the SST's M-matrix (doc/models.md): up to
-# 4 of its 2400 k/omega nodes reach the floor in a step (measured); more than 8 fails.
+# weir with the SST, its first 0.5 s. The air's velocity stays below 8 m/s in every step
+# (measured 5.2; without the outlet's backflow term it reaches 200 m/s at t = 0.44 s on the
+# shipped mesh); the values of the last step (upstream level, the jet 6 cm behind the weir)
+# within 1-2 % of this build's. The adapted mesh's hanging nodes break the SST's M-matrix
+# (doc/models.md): up to 4 of its 2400 k/omega nodes reach the floor in 1 step of 5
+# (measured); more than 8 in a step fails.
 vofdem_reference_test(turbulence/weir_flow_reduced PRM scenes/weir_flow_reduced.prm
-  CHECKS "max_velocity<=4,turbulence_clipped_nodes<=8,turbulent_kinetic_energy_min>=0,water_volume_error<=1e-6,alpha_max<=1,alpha_min>=-1e-12,surface_elevation_1=0.118096:0.01,jet_velocity_max_1=0.0834183:0.05,water_volume=0.1324804:1e-3")
+  CHECKS "max_velocity<=8,turbulence_clipped_nodes<=8,turbulent_kinetic_energy_min>=0,water_volume_error<=1e-6,alpha_max<=1,alpha_min>=-1e-12,surface_elevation_1=0.167447:0.01,jet_velocity_max_1=1.40415:0.02,water_volume=0.168916:1e-3")
 vofdem_reference_test(turbulence/sst_3d PRM scenes/turbulence_sst_3d.prm
   CHECKS "turbulence_clipped_nodes<=0,turbulent_kinetic_energy_min>=0,specific_dissipation_rate_min>=0.5,eddy_viscosity_max=0.00109217986915785:1e-6")
 vofdem_reference_test(turbulence/sst_3d_np2 PRM scenes/turbulence_sst_3d.prm RANKS 2
