@@ -240,8 +240,11 @@ vofdem_reference_test(turbulence/sst_still_surface_np2 PRM scenes/turbulence_sst
 # within 1-2 % of this build's. The adapted mesh's hanging nodes break the SST's M-matrix
 # (doc/models.md): up to 4 of its 2400 k/omega nodes reach the floor in 1 step of 5
 # (measured); more than 8 in a step fails.
-vofdem_reference_test(turbulence/weir_flow_reduced PRM scenes/weir_flow_reduced.prm
-  CHECKS "max_velocity<=8,turbulence_clipped_nodes<=8,turbulent_kinetic_energy_min>=0,water_volume_error<=1e-6,alpha_max<=1,alpha_min>=-1e-12,surface_elevation_1=0.167447:0.01,jet_velocity_max_1=1.40415:0.02,water_volume=0.168916:1e-3")
+set(_weir_flow "max_velocity<=8,turbulence_clipped_nodes<=8,turbulent_kinetic_energy_min>=0,water_volume_error<=1e-6,alpha_max<=1,alpha_min>=-1e-12,surface_elevation_1=0.167447:0.01,jet_velocity_max_1=1.40415:0.02,water_volume=0.168916:1e-3")
+vofdem_reference_test(turbulence/weir_flow_reduced PRM scenes/weir_flow_reduced.prm CHECKS "${_weir_flow}")
+# 2 ranks: the same values within 5e-5 (measured; the jet 1.40408 against 1.40415)
+vofdem_reference_test(turbulence/weir_flow_reduced_np2 PRM scenes/weir_flow_reduced.prm RANKS 2
+  CHECKS "${_weir_flow}")
 vofdem_reference_test(turbulence/sst_3d PRM scenes/turbulence_sst_3d.prm
   CHECKS "turbulence_clipped_nodes<=0,turbulent_kinetic_energy_min>=0,specific_dissipation_rate_min>=0.5,eddy_viscosity_max=0.00109217986915785:1e-6")
 vofdem_reference_test(turbulence/sst_3d_np2 PRM scenes/turbulence_sst_3d.prm RANKS 2
