@@ -251,6 +251,10 @@ namespace vofdem
                   "density and viscosity, or the water and air of `subsection VOF` "
                   "(`Function expression` of `subsection Fluid / subsection Density` and "
                   "`Viscosity` plain numbers).");
+      check_input(context.template find<FluidFractionSource<dim>>() == nullptr,
+                  "`Model = k-omega-sst` in `subsection Turbulence` does not take the grains' "
+                  "void fraction of `subsection Coupling` yet (its equations have no alpha_f): "
+                  "use `Model = mixing-length` or `smagorinsky` with the coupling.");
       check_input(c.unit_void_fraction,
                   "`Model = k-omega-sst` in `subsection Turbulence` does not take a prescribed "
                   "`subsection Void fraction` of the fluid yet.");
