@@ -405,7 +405,8 @@ namespace vofdem
               (type->second != FluidBoundary::pressure && type->second != FluidBoundary::outflow))
             continue;
           fe_face_values.reinit(cell, face);
-          auto &phi = sd.phi;
+          auto &phi    = sd.phi;
+          bool  filled = false; // the face's coefficients, once, at its first inflow point
           for (unsigned int q = 0; q < fe_face_values.n_quadrature_points; ++q)
             {
               Tensor<1, dim> uq;
@@ -418,8 +419,10 @@ namespace vofdem
               const double          m = std::min(uq * n, 0.);
               if (m == 0)
                 continue;
-              fill_coefficients(cell, {fe_face_values.quadrature_point(q)});
-              const double c = backflow * coefficients.density[0] * coefficients.void_fraction[0] *
+              if (!filled)
+                fill_coefficients(cell, fe_face_values.get_quadrature_points());
+              filled         = true;
+              const double c = backflow * coefficients.density[q] * coefficients.void_fraction[q] *
                                fe_face_values.JxW(q);
               for (unsigned int i = 0; i < n_dofs; ++i)
                 {
