@@ -118,6 +118,7 @@ vofdem_error_test(bad_input/function_constant_nan PRM bad_input/function_constan
 vofdem_error_test(bad_input/function_value_nan PRM bad_input/function_value_nan.prm MESSAGE "`Function expression` in `subsection Scalar field / subsection Initial value` gives NaN at (" "'sqrt(x - 0.5)' must be finite everywhere")
 vofdem_error_test(bad_input/function_value_nan_np2 PRM bad_input/function_value_nan.prm RANKS 2 MESSAGE "`Function expression` in `subsection Scalar field / subsection Initial value` gives NaN at (" "'sqrt(x - 0.5)' must be finite everywhere")
 vofdem_error_test(bad_input/sst_with_coupling PRM bad_input/sst_with_coupling.prm MESSAGE "`Model = k-omega-sst` in `subsection Turbulence` does not take the grains' void fraction of `subsection Coupling` yet")
+vofdem_error_test(bad_input/sst_negative_interface_damping PRM bad_input/sst_negative_interface_damping.prm MESSAGE "Interface damping factor" "-1")
 vofdem_error_test(bad_input/sst_variable_viscosity PRM bad_input/sst_variable_viscosity.prm MESSAGE "takes a fluid of constant density and viscosity")
 vofdem_error_test(bad_input/sst_initial_omega_zero PRM bad_input/sst_initial_omega_zero.prm MESSAGE "`subsection Initial specific dissipation rate` in `subsection Turbulence / subsection k-omega SST` must be > 0")
 vofdem_error_test(bad_input/sst_length_scale_zero PRM bad_input/sst_length_scale_zero.prm MESSAGE "`Inlet length scale` in `subsection Turbulence / subsection k-omega SST` must be > 0")
