@@ -10,6 +10,8 @@ vofdem_error_test(bad_input/box_corners_inverted PRM bad_input/box_corners_inver
 vofdem_error_test(bad_input/dimension_out_of_range PRM bad_input/dimension_out_of_range.prm MESSAGE "Dimension" "4" )
 vofdem_error_test(bad_input/duplicate_boundary_name PRM bad_input/duplicate_boundary_name.prm MESSAGE "'wall'" "unique" )
 vofdem_error_test(bad_input/insertion_outside_mesh PRM bad_input/insertion_outside_mesh.prm MESSAGE "1 of the 2 insertion points" "outside the mesh" )
+vofdem_error_test(bad_input/weir_grain_in_weir PRM bad_input/weir_grain_in_weir.prm MESSAGE "1 of the 2 insertion points" "outside the mesh")
+vofdem_error_test(bad_input/coupling_grain_enters_small_cell PRM bad_input/coupling_grain_enters_small_cell.prm MESSAGE "A grain at (" "is in a fluid cell of" "narrower than `Cell size factor` (3)")
 vofdem_error_test(bad_input/missing_mesh_file PRM bad_input/missing_mesh_file.prm MESSAGE "no-such-mesh.msh" "`File name`" )
 vofdem_error_test(bad_input/misspelled_entry PRM bad_input/misspelled_entry.prm MESSAGE "Directroy" "Line <4>" "Did you mean `Directory` in `subsection Output`?" )
 vofdem_error_test(bad_input/output_folder_holds_a_run PRM bad_input/output_folder_holds_a_run.prm MESSAGE "already holds a run (statistics.csv)" "`Overwrite = true`" TOUCH "output/statistics.csv=step,time\\n0,0\\n")
@@ -117,7 +119,6 @@ vofdem_error_test(bad_input/function_constant_nan PRM bad_input/function_constan
 # a function that is NaN where a rank evaluates it: named with the point, from that rank
 vofdem_error_test(bad_input/function_value_nan PRM bad_input/function_value_nan.prm MESSAGE "`Function expression` in `subsection Scalar field / subsection Initial value` gives NaN at (" "'sqrt(x - 0.5)' must be finite everywhere")
 vofdem_error_test(bad_input/function_value_nan_np2 PRM bad_input/function_value_nan.prm RANKS 2 MESSAGE "`Function expression` in `subsection Scalar field / subsection Initial value` gives NaN at (" "'sqrt(x - 0.5)' must be finite everywhere")
-vofdem_error_test(bad_input/sst_with_coupling PRM bad_input/sst_with_coupling.prm MESSAGE "`Model = k-omega-sst` in `subsection Turbulence` does not take the grains' void fraction of `subsection Coupling` yet")
 vofdem_error_test(bad_input/sst_negative_interface_damping PRM bad_input/sst_negative_interface_damping.prm MESSAGE "Interface damping factor" "-1")
 vofdem_error_test(bad_input/sst_variable_viscosity PRM bad_input/sst_variable_viscosity.prm MESSAGE "takes a fluid of constant density and viscosity")
 vofdem_error_test(bad_input/sst_initial_omega_zero PRM bad_input/sst_initial_omega_zero.prm MESSAGE "`subsection Initial specific dissipation rate` in `subsection Turbulence / subsection k-omega SST` must be > 0")

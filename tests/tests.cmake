@@ -21,7 +21,8 @@ vofdem_unit_test(zanke_statistics)
 vofdem_unit_test(lift_models)
 
 # --- scenes --------------------------------------------------------------------------
-# The default scene (prm/default.prm) as shipped, and on 2 ranks. Its mesh coarsens
+# The tracer scene (prm/tracers.prm, the default scene before the weir scour demo) as shipped,
+# and on 2 ranks. Its mesh coarsens
 # behind the particles; deal.II 9.4.1 can not coarsen a family split by a partition
 # boundary, so `cells` and `dofs` may differ by a few between 1 and 2 ranks and are
 # left out of that comparison (no_coarsening_np1_np2 compares every column).
@@ -72,8 +73,8 @@ add_test(NAME doc/parameters_up_to_date
 diff -u ${CMAKE_SOURCE_DIR}/doc/parameters.prm printed-parameters.prm")
 set_tests_properties(doc/parameters_up_to_date PROPERTIES LABELS quick)
 add_test(NAME doc/print_parameters_of_scene
-  COMMAND sh -c "$<TARGET_FILE:vofdem> --print-parameters ${CMAKE_SOURCE_DIR}/prm/default.prm > printed-scene.prm && \
-grep -q 'set Directory *= output/default' printed-scene.prm")
+  COMMAND sh -c "cd ${CMAKE_SOURCE_DIR} && $<TARGET_FILE:vofdem> --print-parameters prm/default.prm > ${CMAKE_CURRENT_BINARY_DIR}/printed-scene.prm && \
+grep -q 'set Directory *= output/default' ${CMAKE_CURRENT_BINARY_DIR}/printed-scene.prm")
 set_tests_properties(doc/print_parameters_of_scene PROPERTIES LABELS quick)
 
 # --- formatting ----------------------------------------------------------------------
@@ -128,6 +129,8 @@ vofdem_reference_test(dem/weir_rebound_np2 PRM scenes/dem_weir_rebound.prm RANKS
 vofdem_scene_test(dem/bed_settle PRM scenes/dem_bed_settle.prm OUTPUT scenes/dem_bed_settle.output
   IGNORE "wall_time" EVERY 2000)
 set_tests_properties(dem/bed_settle PROPERTIES FIXTURES_SETUP dem_bed)
+vofdem_reference_test(dem/bed_settle_translational PRM scenes/dem_bed_settle_translational.prm
+  CHECKS "step=19519:0")
 vofdem_reference_test(dem/bed_reuse_np2 PRM scenes/dem_bed_reuse.prm RANKS 2
   CHECKS "particles=355:0,particle_centroid_z=0.0035364580167277:1e-3")
 set_tests_properties(dem/bed_reuse_np2 PROPERTIES FIXTURES_REQUIRED dem_bed)
@@ -233,6 +236,22 @@ vofdem_reference_test(turbulence/sst_amr_np2 PRM scenes/turbulence_sst_amr.prm R
 set(_sst_still "max_velocity<=1e-6,water_volume=0.04:1e-9,turbulence_clipped_nodes<=0,turbulent_kinetic_energy_min>=0,eddy_viscosity_surface_max=2.142e-5:0.01")
 vofdem_reference_test(turbulence/sst_still_surface PRM scenes/turbulence_sst_still_surface.prm CHECKS "${_sst_still}")
 vofdem_reference_test(turbulence/sst_still_surface_np2 PRM scenes/turbulence_sst_still_surface.prm RANKS 2 CHECKS "${_sst_still}")
+# The weir scour demo (prm/default.prm) for 0.02 s (scenes/weir_scour_short.prm.in): no grain
+# lost, the water balance with the inlet's and outlet's fluxes to 1e-9 (measured 1.3e-10),
+# Newton's third law of the coupling to round-off, the velocity bounded (0.58 m/s measured),
+# the SST clips at most 16 nodes a step (10 of about 6 000 at the first, the hanging nodes of the
+# refined mesh; 0 after); the water volume as a regression (1e-6). The demo
+# includes prm/weir-scour.prm by a path from the project root: the work folder gets one.
+set(_weir_scour "particles=6494:0,particles_removed<=0,water_volume_error<=1e-9,water_volume_error>=-1e-9,momentum_balance_error<=1e-12,max_velocity<=2,turbulence_clipped_nodes<=16,water_volume=0.00314009353755787:1e-6")
+vofdem_reference_test(coupling/weir_scour_short PRM scenes/weir_scour_short.prm CHECKS "${_weir_scour}"
+  TOUCH "prm/weir-scour.prm=include ${CMAKE_SOURCE_DIR}/prm/weir-scour.prm")
+vofdem_reference_test(coupling/weir_scour_short_np2 PRM scenes/weir_scour_short.prm RANKS 2 CHECKS "${_weir_scour}"
+  TOUCH "prm/weir-scour.prm=include ${CMAKE_SOURCE_DIR}/prm/weir-scour.prm")
+# The SST with the coupling's alpha_f (scenes/turbulence_sst_grains.prm.in): the settling
+# grain at the Koch-Hill balance (0.18444 m/s) within 0.3 %, k >= 0, no node clipped.
+set(_sst_grains "particles=1:0,mean_particle_velocity_z=-0.18444:3e-3,turbulent_kinetic_energy_min>=0,turbulence_clipped_nodes<=0")
+vofdem_reference_test(turbulence/sst_grains PRM scenes/turbulence_sst_grains.prm CHECKS "${_sst_grains}")
+vofdem_reference_test(turbulence/sst_grains_np2 PRM scenes/turbulence_sst_grains.prm RANKS 2 CHECKS "${_sst_grains}")
 # prm/weir-flow.prm reduced (scenes/weir_flow_reduced.prm.in): the free surface over the
 # weir with the SST, its first 0.5 s. The air's velocity stays below 8 m/s in every step
 # (measured 5.2; without the outlet's backflow term it reaches 200 m/s at t = 0.44 s on the

@@ -843,8 +843,11 @@ namespace vofdem
         double dt = control.time_step;
         for (const auto *p : physics)
           dt = std::min(dt, p->maximum_time_step());
+        // The last step ends on `End time` exactly; a step that would leave less than 1e-6
+        // of itself to go is stretched to the end, so that the round-off of many steps
+        // summed (1e-12 of t after 1e5 steps) never leaves a step of 1e-12 s at the end.
         const double remaining = end - time.time;
-        if (dt >= remaining * (1 - 1e-9))
+        if (dt >= remaining * (1 - 1e-9) || remaining - dt < 1e-6 * dt)
           dt = remaining;
 
         time.dt_old = time.dt;

@@ -156,7 +156,9 @@ namespace vofdem
     dealii::LinearAlgebra::distributed::Vector<double> lumped_mass, solid, fluid_fraction;
 
     double filter_length = 0, alpha_min = 0.35, cell_factor = 3;
-    double d_max = 0;
+    /** Cell size factor times the largest grain: no grain may be in a narrower cell. */
+    double smallest_cell = 0;
+    double d_max         = 0;
     /** The finest level adaptivity may reach (for the unresolved check), or -1 without it. */
     int finest_level = -1;
 
@@ -321,7 +323,9 @@ namespace vofdem
     std::vector<double>                          JxW, shape;
     std::vector<dealii::types::global_dof_index> dofs;
     std::vector<dealii::BoundingBox<dim>>        boxes;
-    std::vector<std::vector<unsigned int>>       around;
+    /** Per cell: its smallest vertex distance (the unresolved check of compute()). */
+    std::vector<double>                    cell_size;
+    std::vector<std::vector<unsigned int>> around;
     /** Per cell: 1 if it is an axis-aligned box in front of every plane whose quadrature
         points, weights and shape values are the tensor products of QGauss<1>(4) and of the
         1D linear functions (checked), so that compute() can sum-factorise; its lower

@@ -8,6 +8,7 @@
 #include <vofdem/particles/particle_system.h>
 
 #include "void_fraction_data.h"
+#include <cmath>
 
 namespace vofdem
 {
@@ -37,32 +38,63 @@ namespace vofdem
           d.cell_of_active[active_cell_index].first,
           d.cell_of_active[active_cell_index].second,
           &d.dof_handler);
-        // The fluid asks at the points of a fixed quadrature (its assembly's, its
-        // statistics', its support points) mapped into each cell: the FEValues of the last
-        // unit points are reused while they map onto the points asked for (checked), and
-        // made anew (Newton inversion of the mapping) only when the quadrature changes.
-        const unsigned int n     = points.size();
-        bool               reuse = values && values->n_quadrature_points == n;
-        if (reuse)
+        // The fluid asks at the points of a few fixed quadratures (its assembly's, the faces'
+        // of `weak no-slip` and backflow boundaries, its statistics', its support points)
+        // mapped into each cell: one FEValues per quadrature, kept in a small cache and
+        // reused while it maps onto the points asked for (checked). A miss costs the inverse
+        // mapping of the first point, which picks the quadrature; only a quadrature never
+        // seen is made anew (Newton inversion of the mapping at every point). With one
+        // FEValues, every wall face and the cell after it made one anew: the coupled weir's
+        // residuals cost 3 times the uncoupled ones.
+        const unsigned int n         = points.size();
+        const double       tolerance = 1e-10 * cell->diameter();
+        const auto         matches   = [&](Cached &c) {
+          if (c.unit.size() != n)
+            return false;
+          c.values->reinit(cell);
+          for (unsigned int q = 0; q < n; ++q)
+            if (c.values->quadrature_point(q).distance(points[q]) > tolerance)
+              return false;
+          return true;
+        };
+        bool found = !cache.empty() && matches(cache[last]);
+        if (!found)
           {
-            values->reinit(cell);
-            const double tolerance = 1e-10 * cell->diameter();
-            for (unsigned int q = 0; q < n && reuse; ++q)
-              reuse = values->quadrature_point(q).distance(points[q]) <= tolerance;
+            const Point<dim> unit0 = context.mapping.transform_real_to_unit_cell(cell, points[0]);
+            for (unsigned int k = 0; k < cache.size() && !found; ++k)
+              if (k != last && cache[k].unit.size() == n &&
+                  cache[k].unit[0].distance(unit0) < 1e-8 && matches(cache[k]))
+                {
+                  found = true;
+                  last  = k;
+                }
+            if (!found)
+              {
+                if (cache.size() >= 16)
+                  cache.erase(cache.begin());
+                // The unit points rounded to 1e-12: the quadrature's own points whichever
+                // cell they were inverted in (its round-off would otherwise make the cache's
+                // contents, and the last bits of the coefficients, depend on the history,
+                // and a restart, which starts with an empty cache, would not repeat a run).
+                Cached c;
+                c.unit.resize(n);
+                c.unit[0] = unit0;
+                for (unsigned int q = 1; q < n; ++q)
+                  c.unit[q] = context.mapping.transform_real_to_unit_cell(cell, points[q]);
+                for (auto &x : c.unit)
+                  for (unsigned int e = 0; e < dim; ++e)
+                    x[e] = std::round(x[e] * 1e12) * 1e-12;
+                c.values = std::make_unique<FEValues<dim>>(context.mapping,
+                                                           d.fe,
+                                                           Quadrature<dim>(c.unit),
+                                                           update_values | update_gradients |
+                                                             update_quadrature_points);
+                c.values->reinit(cell);
+                cache.push_back(std::move(c));
+                last = cache.size() - 1;
+              }
           }
-        if (!reuse)
-          {
-            std::vector<Point<dim>> unit(n);
-            for (unsigned int q = 0; q < n; ++q)
-              unit[q] = context.mapping.transform_real_to_unit_cell(cell, points[q]);
-            values = std::make_unique<FEValues<dim>>(context.mapping,
-                                                     d.fe,
-                                                     Quadrature<dim>(unit),
-                                                     update_values | update_gradients |
-                                                       update_quadrature_points);
-            values->reinit(cell);
-          }
-        FEValues<dim> &fe_values = *values;
+        FEValues<dim> &fe_values = *cache[last].values;
         alpha.resize(n);
         alpha_old.resize(n);
         grad.resize(n);
@@ -116,7 +148,13 @@ namespace vofdem
       const DataType              &data;
       // (the fluid's assembly is serial: one cache, reused from cell to cell, no
       // allocation once the sizes are set)
-      mutable std::unique_ptr<FEValues<dim>>       values;
+      struct Cached
+      {
+        std::vector<Point<dim>>        unit;
+        std::unique_ptr<FEValues<dim>> values;
+      };
+      mutable std::vector<Cached>                  cache;
+      mutable unsigned int                         last = 0;
       mutable std::vector<double>                  alpha, alpha_old, k;
       mutable std::vector<Tensor<1, dim>>          grad;
       mutable std::array<std::vector<double>, dim> ku, kf;

@@ -199,6 +199,7 @@ namespace vofdem
     d.shape.assign(n_cells * Data::n_q * n_dofs, 0.);
     d.dofs.assign(n_cells * n_dofs, 0);
     d.boxes.assign(n_cells, BoundingBox<dim>());
+    d.cell_size.assign(n_cells, 0.);
     d.around.assign(n_cells, {});
     d.accumulated.assign(n_cells * n_dofs * (dim + 1), 0.);
     d.accumulated_force.assign(d.reaction ? n_cells * n_dofs * dim : 0, 0.);
@@ -237,6 +238,7 @@ namespace vofdem
             BoundingBox<dim>(std::vector<Point<dim>>(d.points.begin() + c * Data::n_q,
                                                      d.points.begin() + (c + 1) * Data::n_q));
           d.tensor_cell[c] = is_tensor_cell(d, c, cell->vertex(0), cell->vertex((1 << dim) - 1));
+          d.cell_size[c]   = cell->minimum_vertex_distance();
         }
     const auto &vertex_to_cells = d.cache.get_vertex_to_cell_map();
     for (const auto &cell : context.triangulation.active_cell_iterators())
@@ -274,10 +276,17 @@ namespace vofdem
       }
     if (d.filter_length == 0)
       d.filter_length = 2.5 * d.d_max;
-    // The smallest cell now, and the smallest that adaptivity may make.
+    // The smallest cell now, and the smallest that adaptivity may make, where the grains are
+    // (all cells while grains are still to be poured, or where there are none yet): a mesh
+    // may be finer elsewhere, e.g. at the weir's cylinder upstream of a bed. compute()
+    // checks every cell a grain enters later.
+    const auto &handler = particles->handler();
+    const bool  anywhere =
+      particles->pouring() ||
+      Utilities::MPI::sum(handler.n_locally_owned_particles(), context.mpi_communicator) == 0;
     double h = std::numeric_limits<double>::max(), h_finest = h;
     for (const auto &cell : context.triangulation.active_cell_iterators())
-      if (cell->is_locally_owned())
+      if (cell->is_locally_owned() && (anywhere || handler.n_particles_in_cell(cell) > 0))
         {
           h                     = std::min(h, cell->minimum_vertex_distance());
           const int levels_left = std::max(0, d.finest_level - cell->level());
@@ -293,6 +302,7 @@ namespace vofdem
           << "`: the unresolved coupling needs cells several grains wide. Lower `Maximum level`.";
     // (cells of exactly the factor times the grain pass: 1e-9 of round-off in the vertices)
     const double smallest = d.cell_factor * d.d_max * (1 - 1e-9);
+    d.smallest_cell       = smallest;
     check_input(h < smallest || h_finest >= smallest, limit.str());
     std::ostringstream message;
     message << "The smallest fluid cell (" << h << " m) is narrower than `Cell size factor` ("
@@ -341,7 +351,6 @@ namespace vofdem
     const double        L2       = d.filter_length * d.filter_length;
     const unsigned int  n_q = Data::n_q, n_dofs = d.fe.n_dofs_per_cell();
     const unsigned int  stride = (dim + 1) * n_dofs;
-    const double        L      = d.filter_length;
     d.solid                    = 0;
     Vector<double>                       local(n_dofs);
     std::vector<types::global_dof_index> cell_dofs(n_dofs);
@@ -356,6 +365,21 @@ namespace vofdem
       {
         if (!tria_cell->is_locally_owned() || handler.n_particles_in_cell(tria_cell) == 0)
           continue;
+        if (d.cell_size[tria_cell->active_cell_index()] < d.smallest_cell)
+          {
+            std::ostringstream message;
+            message << "A grain at ("
+                    << handler.particles_in_cell(tria_cell).begin()->get_location()
+                    << ") is in a fluid cell of " << d.cell_size[tria_cell->active_cell_index()]
+                    << " m at step " << context.time.step << " (t = " << context.time.time
+                    << " s), narrower than `Cell size factor` (" << d.cell_factor
+                    << ") times the largest grain (" << d.d_max << " m) in `" << where
+                    << "`: the unresolved coupling needs cells several grains wide where the "
+                    << "grains go. Keep the finest level away from them (`Maximum level`, the "
+                    << "regions of the indicators in `subsection Adaptivity`).";
+            // (found by this rank alone: main() prints it from here and stops every rank)
+            throw LocalInputError(message.str());
+          }
         const auto &near = d.around[tria_cell->active_cell_index()];
         d.kernel.resize(near.size() * n_q);
         for (const auto &particle : handler.particles_in_cell(tria_cell))
@@ -413,9 +437,21 @@ namespace vofdem
                     total += kq * d.JxW[c * n_q + q];
                   }
               }
-            AssertThrow(total > 0,
-                        ExcMessage("`Filter length` (" + std::to_string(L) + " m) of `" + where +
-                                   "` is too short for the quadrature of the cells: raise it."));
+            if (!(total > 0))
+              {
+                // A kernel shorter than the spacing of the quadrature points of a coarse cell
+                // (e.g. the mesh of t = 0, before the initial refinement brings the cells at
+                // the bed down to the size `Filter length` was chosen for) reaches none of
+                // them: the grain's volume goes uniformly into its own cell.
+                const unsigned int own = tria_cell->active_cell_index();
+                for (unsigned int k = 0; k < near.size(); ++k)
+                  for (unsigned int q = 0; q < n_q; ++q)
+                    {
+                      d.kernel[k * n_q + q] = near[k] == own ? 1. : 0.;
+                      if (near[k] == own)
+                        total += d.JxW[own * n_q + q];
+                    }
+              }
             // The weights b_i of each cell reached, and the grain's volume V_p b_i.
             for (unsigned int k = 0; k < near.size(); ++k)
               {

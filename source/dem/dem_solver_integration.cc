@@ -136,14 +136,20 @@ namespace vofdem
 
     if (settle_energy > 0 && context.time.time >= settle_time * (1 - 1e-12) && !particles.pouring())
       {
-        double energy = 0;
+        // `Settle energy = translational` leaves out the spin: a packed bed holds rattlers,
+        // grains caged by their neighbours without a contact, which keep the spin of their
+        // last collision forever in a DEM without fluid (the weir's bed of 23 000 grains:
+        // 1e-6 J of rotation, a few grains at 20-45 rad/s, constant for seconds while the
+        // translation fell below 1e-7 J).
+        const double spin   = settle_translational ? 0. : 1.;
+        double       energy = 0;
         for (unsigned int k = 0; k < n_local; ++k)
           {
             // (m_ has the bits of rho pi d^3 / 6, and d = 2 r_ exactly)
             const double *props = properties_of[k];
             const double  d = 2 * r_[k], m = m_[k];
             const Vector3 v = slot(props, velocity), w = slot(props, omega);
-            energy += 0.5 * m * (v * v) + 0.05 * m * d * d * (w * w);
+            energy += 0.5 * m * (v * v) + spin * 0.05 * m * d * d * (w * w);
           }
         energy = Utilities::MPI::sum(energy, context.mpi_communicator);
         if (energy < settle_energy && particles.handler().n_global_particles() > 0)

@@ -90,9 +90,16 @@ namespace vofdem
                       "0",
                       Patterns::Double(0.),
                       "Settle stage (bed generation): > 0 ends the run once the grains' "
-                      "kinetic energy (translational and rotational, J) is below this, after "
+                      "kinetic energy (J; which one: `Settle energy`) is below this, after "
                       "`Settle minimum time` and when pouring is done; the run then writes a "
                       "checkpoint and `Bed file`. 0: no settle stage.");
+    prm.declare_entry("Settle energy",
+                      "translational and rotational",
+                      Patterns::Selection("translational and rotational|translational"),
+                      "The energy of `Settle kinetic energy`: `translational` leaves out the "
+                      "spin of rattlers (grains caged by their neighbours without a contact, "
+                      "which keep the spin of their last collision for ever in a DEM without "
+                      "fluid: a large bed may never settle on the sum).");
     prm.declare_entry("Settle minimum time",
                       "0",
                       Patterns::Double(0.),
@@ -214,6 +221,7 @@ namespace vofdem
     sleep_time                = prm.get_double("Sleep time");
     settle_energy             = prm.get_double("Settle kinetic energy");
     settle_time               = prm.get_double("Settle minimum time");
+    settle_translational      = prm.get("Settle energy") == "translational";
     bed_file                  = prm.get("Bed file");
     fixed_grains              = prm.get_bool("Fixed grains");
     extra_planes.clear();

@@ -10,6 +10,7 @@
 #include <vofdem/core/exact_sum.h>
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/mesh.h>
+#include <vofdem/core/point_values.h>
 #include <vofdem/core/section_timer.h>
 #include <vofdem/core/statistics.h>
 
@@ -202,31 +203,16 @@ namespace vofdem
                                  const std::string             &entry) const
   {
     // p* at points: found by the rank that owns the cell around the point.
+    std::vector<unsigned int> cells;
+    std::vector<double>       field;
+    owned_point_values(context.mapping, dof_handler, present, points, cells, field);
+    const unsigned int  nc = field.size() / std::max<std::size_t>(points.size(), 1);
     std::vector<double> values;
-    for (const auto &point : points)
+    for (unsigned int i = 0; i < points.size(); ++i)
       {
-        double value = 0;
-        int    found = 0;
-        try
-          {
-            const auto cell_and_point =
-              GridTools::find_active_cell_around_point(context.mapping, dof_handler, point);
-            if (cell_and_point.first.state() == IteratorState::valid &&
-                cell_and_point.first->is_locally_owned())
-              {
-                const Quadrature<dim> unit(
-                  GeometryInfo<dim>::project_to_unit_cell(cell_and_point.second));
-                FEValues<dim>       point_values(context.mapping, *fe, unit, update_values);
-                std::vector<double> pv(1);
-                point_values.reinit(cell_and_point.first);
-                point_values[pressure].get_function_values(present, pv);
-                value = pv[0];
-                found = 1;
-              }
-          }
-        catch (...)
-          {}
-        const unsigned int me = dealii::Utilities::MPI::this_mpi_process(comm);
+        const int          found = cells[i] != numbers::invalid_unsigned_int;
+        const double       value = found ? field[i * nc + dim] : 0.;
+        const unsigned int me    = dealii::Utilities::MPI::this_mpi_process(comm);
         const unsigned int owner =
           dealii::Utilities::MPI::min(found ? me : std::numeric_limits<unsigned int>::max(), comm);
         check_input(owner != std::numeric_limits<unsigned int>::max(),

@@ -17,6 +17,7 @@
 
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/parameters.h>
+#include <vofdem/core/point_values.h>
 #include <vofdem/core/statistics.h>
 #include <vofdem/fluid/fluid_solver.h>
 #include <vofdem/fluid/phase_fields.h>
@@ -106,52 +107,47 @@ namespace vofdem
     void
     execute(const SimulationContext<dim> &context) override
     {
-      const DoFHandler<dim, dim>      &dofs = fluid->get_dof_handler();
-      const auto                      &u    = fluid->get_solution();
-      const MPI_Comm                   comm = context.mpi_communicator;
-      const FEValuesExtractors::Vector velocity(0);
-      const GridTools::Cache<dim>      cache(context.triangulation, context.mapping);
-      const std::vector<double>       *alpha =
+      const MPI_Comm             comm = context.mpi_communicator;
+      const std::vector<double> *alpha =
         mixture != nullptr ? &mixture->cell_phase_fraction() : nullptr;
-      // per line: the largest |u| of this rank's points and its height; -1 where none
-      std::vector<double> best(stations.size(), -1.), at(stations.size(), 0.);
-      unsigned int        found_points = 0;
-      typename Triangulation<dim>::active_cell_iterator hint;
+      std::vector<Point<dim>> points;
       for (unsigned int s = 0; s < stations.size(); ++s)
         for (unsigned int i = 0; i < n; ++i)
           {
             Point<dim> p;
             p[0]       = stations[s];
             p[dim - 1] = bottom + (top - bottom) * static_cast<double>(i) / (n - 1);
-            try
-              {
-                const auto found = GridTools::find_active_cell_around_point(cache, p, hint);
-                if (found.first.state() != IteratorState::valid)
-                  continue;
-                hint = found.first;
-                if (!found.first->is_locally_owned())
-                  continue;
-                ++found_points;
-                if (alpha != nullptr && (*alpha)[found.first->active_cell_index()] <= 0.5)
-                  continue;
-                const Quadrature<dim> unit(GeometryInfo<dim>::project_to_unit_cell(found.second));
-                FEValues<dim> fe_values(context.mapping, dofs.get_fe(), unit, update_values);
-                std::vector<Tensor<1, dim>> v(1);
-                fe_values.reinit(
-                  typename DoFHandler<dim, dim>::active_cell_iterator(&context.triangulation,
-                                                                      found.first->level(),
-                                                                      found.first->index(),
-                                                                      &dofs));
-                fe_values[velocity].get_function_values(u, v);
-                if (v[0].norm() > best[s])
-                  {
-                    best[s] = v[0].norm();
-                    at[s]   = p[dim - 1];
-                  }
-              }
-            catch (...)
-              {}
+            points.push_back(p);
           }
+      std::vector<unsigned int> cells;
+      std::vector<double>       values;
+      owned_point_values(context.mapping,
+                         fluid->get_dof_handler(),
+                         fluid->get_solution(),
+                         points,
+                         cells,
+                         values);
+      const unsigned int nc = values.size() / points.size();
+      // per line: the largest |u| of this rank's points and its height; -1 where none
+      std::vector<double> best(stations.size(), -1.), at(stations.size(), 0.);
+      unsigned int        found_points = 0;
+      for (unsigned int k = 0; k < points.size(); ++k)
+        {
+          if (cells[k] == numbers::invalid_unsigned_int)
+            continue;
+          ++found_points;
+          if (alpha != nullptr && (*alpha)[cells[k]] <= 0.5)
+            continue;
+          Tensor<1, dim> v;
+          for (unsigned int d = 0; d < dim; ++d)
+            v[d] = values[k * nc + d];
+          const unsigned int s = k / n;
+          if (v.norm() > best[s])
+            {
+              best[s] = v.norm();
+              at[s]   = points[k][dim - 1];
+            }
+        }
       check_input(Utilities::MPI::sum(found_points, comm) > 0,
                   "No point of the lines of `Stations` in `" + where +
                     "` lies in the mesh; give lines inside the domain.");

@@ -13,6 +13,7 @@
 
 #include <vofdem/core/input_error.h>
 #include <vofdem/core/parameters.h>
+#include <vofdem/core/point_values.h>
 #include <vofdem/fluid/fluid_solver.h>
 #include <vofdem/postprocess/csv_file.h>
 #include <vofdem/postprocess/postprocessor.h>
@@ -100,34 +101,26 @@ namespace vofdem
     void
     execute(const SimulationContext<dim> &context) override
     {
-      const DoFHandler<dim, dim>      &dofs = fluid->get_dof_handler();
-      const auto                      &u    = fluid->get_solution();
-      const MPI_Comm                   comm = context.mpi_communicator;
-      const unsigned int               me   = Utilities::MPI::this_mpi_process(comm);
-      const FEValuesExtractors::Vector velocity(0);
-      std::vector<double>              values(points.size() * dim, 0.);
+      const MPI_Comm            comm = context.mpi_communicator;
+      const unsigned int        me   = Utilities::MPI::this_mpi_process(comm);
+      std::vector<unsigned int> cells;
+      std::vector<double>       field;
+      owned_point_values(context.mapping,
+                         fluid->get_dof_handler(),
+                         fluid->get_solution(),
+                         points,
+                         cells,
+                         field);
+      const unsigned int        nc = field.size() / std::max<std::size_t>(points.size(), 1);
+      std::vector<double>       values(points.size() * dim, 0.);
       std::vector<unsigned int> owner(points.size(), std::numeric_limits<unsigned int>::max());
       for (unsigned int i = 0; i < points.size(); ++i)
-        {
-          try
-            {
-              const auto found =
-                GridTools::find_active_cell_around_point(context.mapping, dofs, points[i]);
-              if (found.first.state() == IteratorState::valid && found.first->is_locally_owned())
-                {
-                  const Quadrature<dim> unit(GeometryInfo<dim>::project_to_unit_cell(found.second));
-                  FEValues<dim> fe_values(context.mapping, dofs.get_fe(), unit, update_values);
-                  std::vector<Tensor<1, dim>> v(1);
-                  fe_values.reinit(found.first);
-                  fe_values[velocity].get_function_values(u, v);
-                  for (unsigned int d = 0; d < dim; ++d)
-                    values[i * dim + d] = v[0][d];
-                  owner[i] = me;
-                }
-            }
-          catch (...)
-            {}
-        }
+        if (cells[i] != numbers::invalid_unsigned_int)
+          {
+            for (unsigned int d = 0; d < dim; ++d)
+              values[i * dim + d] = field[i * nc + d];
+            owner[i] = me;
+          }
       // each point from the lowest rank that owns it (a point on a partition boundary)
       MPI_Allreduce(MPI_IN_PLACE, owner.data(), owner.size(), MPI_UNSIGNED, MPI_MIN, comm);
       for (unsigned int i = 0; i < points.size(); ++i)

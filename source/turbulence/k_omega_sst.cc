@@ -1,7 +1,10 @@
 // Menter's k-omega SST turbulence model (2003 form; `subsection Turbulence`, `Model =
 // k-omega-sst`): two continuous Q1 fields k and omega transported with the fluid's
 // velocity, their eddy viscosity nu_t = a1 k / max(a1 omega, S F2) added to the fluid's
-// viscosity (mu_eff = mu_f + rho nu_t, seed eq. 5) through a coefficient source.
+// viscosity (mu_eff = mu_f + rho nu_t, seed eq. 5) through a coefficient source. With grains
+// (the coupling's alpha_f) the equations are volume-averaged as the fluid's: every term
+// carries alpha_f, alpha_f (dk/dt + u . grad k) = div(alpha_f (nu + sigma nu_t) grad k) +
+// alpha_f (P - D).
 //
 // Positivity by construction: each equation is a linear system whose matrix is an M-matrix
 // (lumped mass, the destruction terms implicit in Patankar's way, the element's convection
@@ -251,10 +254,7 @@ namespace vofdem
                   "density and viscosity, or the water and air of `subsection VOF` "
                   "(`Function expression` of `subsection Fluid / subsection Density` and "
                   "`Viscosity` plain numbers).");
-      check_input(context.template find<FluidFractionSource<dim>>() == nullptr,
-                  "`Model = k-omega-sst` in `subsection Turbulence` does not take the grains' "
-                  "void fraction of `subsection Coupling` yet (its equations have no alpha_f): "
-                  "use `Model = mixing-length` or `smagorinsky` with the coupling.");
+      grains = context.template find<FluidFractionSource<dim>>();
       check_input(c.unit_void_fraction,
                   "`Model = k-omega-sst` in `subsection Turbulence` does not take a prescribed "
                   "`subsection Void fraction` of the fluid yet.");
@@ -505,6 +505,14 @@ namespace vofdem
       std::vector<Tensor<2, dim>>          guq(nq);
       dealii::Vector<double>               old_local(n);
       const Vector                        &field = for_omega ? omega : k;
+      // the grains' fluid fraction alpha_f (volume-averaged k and omega equations)
+      std::unique_ptr<FEValues<dim>> grain_values;
+      std::vector<double>            afq(nq, 1.);
+      if (grains != nullptr)
+        grain_values = std::make_unique<FEValues<dim>>(context.mapping,
+                                                       grains->fluid_fraction_dofs().get_fe(),
+                                                       quadrature,
+                                                       update_values);
 
       matrix = 0;
       rhs    = 0;
@@ -523,6 +531,19 @@ namespace vofdem
             fluid_values[velocity].get_function_values(u, uq);
             fluid_values[velocity].get_function_gradients(u, guq);
             cell->get_dof_values(field, old_local);
+            if (grain_values)
+              {
+                const typename DoFHandler<dim, dim>::active_cell_iterator grain_cell(
+                  &context.triangulation,
+                  cell->level(),
+                  cell->index(),
+                  &grains->fluid_fraction_dofs());
+                grain_values->reinit(grain_cell);
+                grain_values->get_function_values(grains->fluid_fraction(), afq);
+                const double minimum = grains->minimum_fluid_fraction();
+                for (auto &a : afq)
+                  a = std::clamp(a, minimum, 1.);
+              }
             const double nu        = nu_cell[cell->active_cell_index()];
             const double interface = for_omega ? interface_source[cell->active_cell_index()] : 0.;
             local                  = 0;
@@ -557,7 +578,10 @@ namespace vofdem
                   }
                 // the mass of the step: 1/dt, or in steady cycles 1/dtau = omega / c
                 const double mass = steady ? s.omega / pseudo_factor : inv_dt;
-                const double JxW  = values.JxW(q);
+                // the volume-averaged form: every term weighted by alpha_f (the convective
+                // form of d(alpha_f phi)/dt + div(alpha_f u phi) with the fluid's continuity),
+                // which keeps the M-matrix for any alpha_f > 0
+                const double JxW = afq[q] * values.JxW(q);
                 for (unsigned int i = 0; i < n; ++i)
                   {
                     const double phi_i = values.shape_value(i, q);
@@ -867,8 +891,10 @@ namespace vofdem
     std::vector<unsigned int>                 walls, inflows;
     SSTConstants                              sst;
     /** The water's nu with the VOF (the walls' omega), else the fluid's. */
-    double                              nu      = 0;
-    const MixtureSource<dim>           *mixture = nullptr;
+    double                    nu      = 0;
+    const MixtureSource<dim> *mixture = nullptr;
+    /** The coupling's alpha_f (nullptr without grains). */
+    const FluidFractionSource<dim>     *grains = nullptr;
     typename MixtureSource<dim>::Phases phases;
     double                              damping_factor = 10;
     /** nu of each owned active cell and the interface damping's source of omega (1/s^2). */

@@ -247,10 +247,11 @@ namespace vofdem
     double       contact_fraction = 0.2;
     /** `Overlap limit` (a fraction of d_min, 0: none) and the smallest diameter of the
         grains inserted so far (m). */
-    double      overlap_limit     = 0.25;
-    double      smallest_diameter = 0;
-    double      settle_energy     = 0; // J; 0: no settle stage
-    double      settle_time       = 0;
+    double      overlap_limit        = 0.25;
+    double      smallest_diameter    = 0;
+    double      settle_energy        = 0; // J; 0: no settle stage
+    double      settle_time          = 0;
+    bool        settle_translational = false; // `Settle energy = translational`
     std::string bed_file;
     bool        fixed_grains = false;
     /** `Planes`: a point and the unit normal towards the grains. */
