@@ -126,6 +126,23 @@ vofdem_reference_test(dem/weir_rebound PRM scenes/dem_weir_rebound.prm
   CHECKS "mean_particle_velocity_x=0.8660254:3e-3,mean_particle_velocity_z=0.5:5e-3,particle_kinetic_energy=5.235987756e-06:2e-3")
 vofdem_reference_test(dem/weir_rebound_np2 PRM scenes/dem_weir_rebound.prm RANKS 2
   CHECKS "mean_particle_velocity_x=0.8660254:3e-3,mean_particle_velocity_z=0.5:5e-3,particle_kinetic_energy=5.235987756e-06:2e-3")
+# A pit in the weir channel's floor: the bottom boundary is not convex, so the DEM makes it of
+# bounded planes (doc/models.md, DEM walls). The rim reflects a grain about the line from the
+# rim to its centre, once: the contact time of one face (dem/pit_floor_rebound's, 7.6e-6 s; an
+# edge counted twice: 5.4e-6 s) and the peak overlap of a face hit at v cos 30 (2.4328e-6 m x
+# 0.866 = 2.107e-6; measured 2.1054e-6). The rim's rebound leans 0.2 degrees more than the
+# ideal reflection (the centre circles the edge during the contact): v = (0.8680, 0.4968)
+# measured. An infinite floor plane would give (0, 1). The fill settles into the pit with
+# the same grains on 1 and 2 ranks (centroid z = -0.0171 m: below the floor; 49 of 920 grains
+# roll along the floor outside it, none is below it). Measured in session 21.
+vofdem_reference_test(dem/pit_floor_rebound PRM scenes/dem_pit_floor_rebound.prm
+  CHECKS "mean_particle_velocity_x=0:1e-12,mean_particle_velocity_z=1:1e-3,duration(contacts)=7.6e-6:1e-3,max(max_overlap)=2.43275696921227e-06:1e-6")
+vofdem_reference_test(dem/pit_rim_rebound PRM scenes/dem_pit_rim_rebound.prm
+  CHECKS "mean_particle_velocity_x=0.8660254:4e-3,mean_particle_velocity_z=0.5:1e-2,particle_kinetic_energy=5.235987756e-06:1e-3,duration(contacts)=7.6e-6:2e-2,max(max_overlap)=2.107e-6:2e-3")
+vofdem_reference_test(dem/pit_fill PRM scenes/dem_pit_fill.prm
+  CHECKS "particles=920:0,particle_centroid_z=-0.0171011681245142:1e-9,particle_centroid_x=0.881096789726396:1e-9,max_overlap<=1e-4,particle_kinetic_energy@0.35:0.4<=1e-6")
+vofdem_reference_test(dem/pit_fill_np2 PRM scenes/dem_pit_fill.prm RANKS 2
+  CHECKS "particles=920:0,particle_centroid_z=-0.0171011681245142:1e-6,particle_centroid_x=0.881096789726396:1e-6,max_overlap<=1e-4,particle_kinetic_energy@0.35:0.4<=1e-6")
 vofdem_scene_test(dem/bed_settle PRM scenes/dem_bed_settle.prm OUTPUT scenes/dem_bed_settle.output
   IGNORE "wall_time" EVERY 2000)
 set_tests_properties(dem/bed_settle PROPERTIES FIXTURES_SETUP dem_bed)

@@ -104,8 +104,32 @@ namespace vofdem
       add_block(n_u, k, rectangle(0, xa, 0, b), vertices, cells);
       add_block(n_u, m, rectangle(0, xa, b, H), vertices, cells);
       add_block(2 * k, m, rectangle(xa, xb, b, H), vertices, cells);
-      add_block(n_d, k, rectangle(xb, L, 0, b), vertices, cells);
-      add_block(n_d, m, rectangle(xb, L, b, H), vertices, cells);
+      // Behind the weir: with a pit, three column blocks (before, over and after it) so
+      // that its walls lie on column seams, and the pit's own block beneath the middle one.
+      if (p.pit_depth > 0)
+        {
+          const double x0 = p.inlet_length + 2 * R + p.pit_start, x1 = x0 + p.pit_length;
+          const double xs[] = {xb, x0, x1, L};
+          for (unsigned int i = 0; i < 3; ++i)
+            {
+              if (xs[i + 1] - xs[i] < 1e-9 * L) // the pit starts at the block around the weir
+                continue;
+              const unsigned int n = cells_for(xs[i + 1] - xs[i], h);
+              add_block(n, k, rectangle(xs[i], xs[i + 1], 0, b), vertices, cells);
+              add_block(n, m, rectangle(xs[i], xs[i + 1], b, H), vertices, cells);
+              if (i == 1)
+                add_block(n,
+                          cells_for(p.pit_depth, h),
+                          rectangle(x0, x1, -p.pit_depth, 0),
+                          vertices,
+                          cells);
+            }
+        }
+      else
+        {
+          add_block(n_d, k, rectangle(xb, L, 0, b), vertices, cells);
+          add_block(n_d, m, rectangle(xb, L, b, H), vertices, cells);
+        }
 
       // Ring: s runs from the left bottom corner up, over the top and down the
       // right side of the square; the inner point moves on the circle so that
@@ -174,7 +198,7 @@ namespace vofdem
                 id = atmosphere;
               else if (dim == 3 && std::abs(std::abs(f[1]) - 0.5 * p.width) < tol)
                 id = sides;
-              else if (std::abs(f[up]) < tol)
+              else if (f[up] < tol) // the floor, and the pit's floor and walls
                 id = bottom;
               else
                 {
@@ -388,6 +412,18 @@ namespace vofdem
                       "0.095",
                       Patterns::Double(0.),
                       "Target size of the coarse cells (m); refinement halves it.");
+    prm.declare_entry("Pit depth",
+                      "0",
+                      Patterns::Double(0.),
+                      "Depth of a recess in the floor behind the weir (m), for a bed of grains "
+                      "whose surface lies level with the floor (the bottom boundary: its "
+                      "floor and walls); 0: no pit, the floor is flat.");
+    prm.declare_entry("Pit start",
+                      "0.1",
+                      Patterns::Double(0.),
+                      "Distance from the downstream foot of the weir to the pit's upstream "
+                      "wall (m); at least `Weir height` (the block around the weir).");
+    prm.declare_entry("Pit length", "0.4", Patterns::Double(0.), "Length of the pit in x (m).");
     prm.leave_subsection();
     prm.enter_subsection("Gmsh");
     prm.declare_entry("File name",
@@ -423,6 +459,9 @@ namespace vofdem
     channel_height   = get_positive(prm, "Channel height", "subsection Mesh / subsection Weir");
     width            = get_positive(prm, "Width", "subsection Mesh / subsection Weir");
     coarse_cell_size = get_positive(prm, "Coarse cell size", "subsection Mesh / subsection Weir");
+    pit_depth        = prm.get_double("Pit depth");
+    pit_start        = prm.get_double("Pit start");
+    pit_length       = prm.get_double("Pit length");
     prm.leave_subsection();
     prm.enter_subsection("Gmsh");
     file_name = prm.get("File name");
@@ -504,6 +543,18 @@ namespace vofdem
                       "` must exceed `Weir height` (the block around the weir is 2R wide).");
         check_input(channel_height > 2 * weir_height,
                     "`Channel height` in `" + where + "` must exceed twice `Weir height`.");
+        if (pit_depth > 0)
+          {
+            check_input(pit_start >= weir_height - 1e-12,
+                        "`Pit start` = " + std::to_string(pit_start) + " in `" + where +
+                          "` must be at least `Weir height` (" + std::to_string(weir_height) +
+                          "): the pit lies behind the block around the weir.");
+            check_input(pit_length > 0 && pit_start + pit_length < outlet_length - 1e-12,
+                        "The pit (`Pit start` + `Pit length` = " +
+                          std::to_string(pit_start + pit_length) + " in `" + where +
+                          "`) must end before the outlet (`Outlet length` = " +
+                          std::to_string(outlet_length) + ") and be longer than 0.");
+          }
       }
     else if (type == "gmsh")
       {

@@ -194,15 +194,47 @@ namespace vofdem
           }
       }
 
-    for (auto &c : wall_contacts)
+    // An edge of a bounded plane (the rim of a pit) touches a grain once: not when the
+    // grain touches a face of the same boundary (the face is nearer), nor a second time
+    // from the patch on its other side (both give the same nearest point). The contacts
+    // of a grain are consecutive.
+    const auto edge_is_shadowed = [&](const std::size_t k, const Vector3 &nearest) {
+      const WallContact &c = wall_contacts[k];
+      for (std::size_t l = k; l-- > 0 && wall_contacts[l].grain == c.grain;)
+        if (const Wall &w = walls[wall_contacts[l].wall];
+            w.bounded && w.boundary == walls[c.wall].boundary)
+          {
+            Vector3      n;
+            bool         edge;
+            const double dist = w.distance(x_[c.grain], n, edge);
+            if (dist < r_[c.grain] &&
+                (!edge || (x_[c.grain] - dist * n - nearest).norm() < 1e-9 * r_[c.grain]))
+              return true;
+          }
+      for (std::size_t l = k + 1; l < wall_contacts.size() && wall_contacts[l].grain == c.grain;
+           ++l)
+        if (const Wall &w = walls[wall_contacts[l].wall];
+            w.bounded && w.boundary == walls[c.wall].boundary)
+          {
+            Vector3 n;
+            bool    edge;
+            if (w.distance(x_[c.grain], n, edge) < r_[c.grain] && !edge)
+              return true;
+          }
+      return false;
+    };
+    for (std::size_t k = 0; k < wall_contacts.size(); ++k)
       {
+        WallContact       &c = wall_contacts[k];
         const unsigned int i = c.grain;
         if (asleep_[i])
           continue;
         const Wall  &wall = walls[c.wall];
         Vector3      inward;
-        const double overlap = r_[i] - wall.distance(x_[i], inward);
-        if (overlap <= 0)
+        bool         edge;
+        const double distance = wall.distance(x_[i], inward, edge);
+        const double overlap  = r_[i] - distance;
+        if (overlap <= 0 || (edge && edge_is_shadowed(k, x_[i] - distance * inward)))
           {
             c.history = Vector3();
             continue;

@@ -311,7 +311,7 @@ namespace vofdem
         {
           const double r_i = r_[i];
           for (unsigned int w = 0; w < walls.size(); ++w)
-            if (Vector3 n; walls[w].distance(x[i], n) < r_i + skin)
+            if (walls[w].reach(x[i]) < r_i + skin)
               {
                 WallContact c{i, w, id[i], Vector3()};
                 const auto  h = old.walls.find(std::uint64_t(c.id) * 64 + w);

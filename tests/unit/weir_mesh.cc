@@ -1,5 +1,7 @@
 // The weir channel mesh (seed Tables 2-3): boundary ids, and area/volume and weir
-// surface converging to the exact values under refinement with a Q2 mapping.
+// surface converging to the exact values under refinement with a Q2 mapping; with a pit in
+// the floor (0.4 m long, 30 mm deep), also the bottom's area (floor, pit walls and floor),
+// exact at every level.
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
 
@@ -21,11 +23,12 @@ using namespace dealii;
 
 template <int dim>
 void
-test(const unsigned int n_levels)
+test(const unsigned int n_levels, const double pit_depth = 0)
 {
   const MPI_Comm         comm = MPI_COMM_WORLD;
   vofdem::MeshParameters p;
   p.type                    = "weir";
+  p.pit_depth               = pit_depth;
   vofdem::BoundaryInfo info = p.boundary_info(dim);
 
   parallel::distributed::Triangulation<dim> tria(comm);
@@ -33,10 +36,11 @@ test(const unsigned int n_levels)
 
   const double R = p.weir_height, L = p.inlet_length + 2 * R + p.outlet_length,
                H = p.channel_height, W = dim == 3 ? p.width : 1.;
-  const double exact_volume = W * (L * H - M_PI * R * R / 2);
+  const double exact_volume = W * (L * H - M_PI * R * R / 2 + p.pit_length * pit_depth);
   const double exact_weir   = W * M_PI * R;
+  const double exact_bottom = W * (L - 2 * R + 2 * pit_depth);
 
-  std::cout << dim << "D weir channel, boundaries:";
+  std::cout << dim << "D weir channel" << (pit_depth > 0 ? " with a pit" : "") << ", boundaries:";
   for (const auto &[id, name] : info.names)
     std::cout << ' ' << id << '=' << name;
   std::cout << '\n';
@@ -74,7 +78,11 @@ test(const unsigned int n_levels)
                 << tria.n_global_active_cells() << " cells, volume error "
                 << std::abs(volume - exact_volume) / exact_volume << ", weir surface error "
                 << std::abs(weir - exact_weir) / exact_weir << ", inlet area error "
-                << std::abs(inlet - W * H) / (W * H) << '\n';
+                << std::abs(inlet - W * H) / (W * H);
+      if (pit_depth > 0)
+        std::cout << ", bottom area error "
+                  << std::abs(Utilities::MPI::sum(area[2], comm) - exact_bottom) / exact_bottom;
+      std::cout << '\n';
     }
 }
 
@@ -84,5 +92,7 @@ main(int argc, char **argv)
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   test<2>(4);
   test<3>(3);
+  test<2>(3, 0.03);
+  test<3>(2, 0.03);
   return 0;
 }

@@ -104,6 +104,11 @@ namespace vofdem
     double channel_height   = 0.342;
     double width            = 0.04;
     double coarse_cell_size = 0.095;
+    /** A recess in the floor behind the weir: depth (0: none), distance of its upstream
+        wall from the weir's downstream foot, length (m). */
+    double pit_depth  = 0;
+    double pit_start  = 0.1;
+    double pit_length = 0.4;
 
     // gmsh
     std::string file_name;

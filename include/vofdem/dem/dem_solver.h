@@ -13,10 +13,12 @@
 #include <vofdem/core/physics.h>
 #include <vofdem/dem/contact_laws.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace vofdem
@@ -169,12 +171,57 @@ namespace vofdem
       double       side     = 1;    // cylinder: +1 if the grains are outside it, -1 inside
       bool         friction = true; // wall (true) or symmetry (false)
       unsigned int boundary = 0;
+      /** A bounded plane: the rectangle point +- e1 t1 +- e2 t2 (a face patch of a boundary
+          that is not convex, such as the floor and walls of a pit). */
+      bool         bounded = false;
+      DEM::Vector3 t1, t2;
+      double       e1 = 0, e2 = 0;
 
       /** Distance of x from the surface, positive in the domain; `n` = unit normal into the domain.
        */
       double
       distance(const DEM::Vector3 &x, DEM::Vector3 &n) const
       {
+        bool edge;
+        return distance(x, n, edge);
+      }
+
+      /** For the neighbour lists: a bounded plane's Euclidean distance to its rectangle
+          (it may become the nearest when the grain moves within the skin), else distance. */
+      double
+      reach(const DEM::Vector3 &x) const
+      {
+        DEM::Vector3 n;
+        if (!bounded)
+          return distance(x, n);
+        const DEM::Vector3 q = x - point;
+        return (q - std::clamp(q * t1, -e1, e1) * t1 - std::clamp(q * t2, -e2, e2) * t2).norm();
+      }
+
+      /** The same; for a bounded plane, `edge` tells whether the nearest point is on its
+          rim (then n points from it to x), and a point behind its plane beyond the rim is
+          far (another patch of the boundary is nearer). */
+      double
+      distance(const DEM::Vector3 &x, DEM::Vector3 &n, bool &edge) const
+      {
+        edge = false;
+        if (bounded)
+          {
+            const DEM::Vector3 q  = x - point;
+            const double       h  = q * normal;
+            const double       s1 = q * t1, s2 = q * t2;
+            const double       c1 = std::clamp(s1, -e1, e1), c2 = std::clamp(s2, -e2, e2);
+            n = normal;
+            if (c1 == s1 && c2 == s2)
+              return h;
+            if (h <= 0)
+              return 1e30;
+            edge                   = true;
+            const DEM::Vector3 d   = q - c1 * t1 - c2 * t2;
+            const double       rho = d.norm();
+            n                      = (1 / rho) * d;
+            return rho;
+          }
         if (radius == 0)
           {
             n = normal;
@@ -201,6 +248,14 @@ namespace vofdem
 
     void
     find_walls();
+
+    /** The boundary `id` (not convex) as bounded planes: the rectangles its coarse faces
+        tile in each of its planes; `why` says what does not fit, if anything. */
+    std::vector<Wall>
+    bounded_patches(const dealii::types::boundary_id id,
+                    const bool                       friction,
+                    const double                     tolerance,
+                    std::string                     &why) const;
 
     /** The slots of the coupling's force and drag, if it added them. */
     void
