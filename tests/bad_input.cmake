@@ -10,6 +10,7 @@ vofdem_error_test(bad_input/box_corners_inverted PRM bad_input/box_corners_inver
 vofdem_error_test(bad_input/dimension_out_of_range PRM bad_input/dimension_out_of_range.prm MESSAGE "Dimension" "4" )
 vofdem_error_test(bad_input/duplicate_boundary_name PRM bad_input/duplicate_boundary_name.prm MESSAGE "'wall'" "unique" )
 vofdem_error_test(bad_input/insertion_outside_mesh PRM bad_input/insertion_outside_mesh.prm MESSAGE "1 of the 2 insertion points" "outside the mesh" )
+vofdem_error_test(bad_input/settle_damping_without_settle PRM bad_input/settle_damping_without_settle.prm MESSAGE "`Settle damping` in `subsection DEM`" "settle stage only")
 vofdem_error_test(bad_input/weir_pit_start_in_weir_block PRM bad_input/weir_pit_start_in_weir_block.prm MESSAGE "`Pit start` = 0.050000" "must be at least `Weir height` (0.095000)")
 vofdem_error_test(bad_input/weir_pit_beyond_outlet PRM bad_input/weir_pit_beyond_outlet.prm MESSAGE "`Pit start` + `Pit length` = 1.045000" "must end before the outlet (`Outlet length` = 1.000000)")
 vofdem_error_test(bad_input/weir_grain_in_weir PRM bad_input/weir_grain_in_weir.prm MESSAGE "1 of the 2 insertion points" "outside the mesh")

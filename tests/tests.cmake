@@ -143,6 +143,8 @@ vofdem_reference_test(dem/pit_fill PRM scenes/dem_pit_fill.prm
   CHECKS "particles=920:0,particle_centroid_z=-0.0171011681245142:1e-9,particle_centroid_x=0.881096789726396:1e-9,max_overlap<=1e-4,particle_kinetic_energy@0.35:0.4<=1e-6")
 vofdem_reference_test(dem/pit_fill_np2 PRM scenes/dem_pit_fill.prm RANKS 2
   CHECKS "particles=920:0,particle_centroid_z=-0.0171011681245142:1e-6,particle_centroid_x=0.881096789726396:1e-6,max_overlap<=1e-4,particle_kinetic_energy@0.35:0.4<=1e-6")
+vofdem_reference_test(dem/settle_damping PRM scenes/dem_settle_damping.prm
+  CHECKS "mean_particle_velocity_z=-0.62011027:3e-4")
 vofdem_scene_test(dem/bed_settle PRM scenes/dem_bed_settle.prm OUTPUT scenes/dem_bed_settle.output
   IGNORE "wall_time" EVERY 2000)
 set_tests_properties(dem/bed_settle PROPERTIES FIXTURES_SETUP dem_bed)

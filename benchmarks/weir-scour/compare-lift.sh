@@ -4,7 +4,8 @@
 # its settle stage, then a table of eroded_volume, scour_depth_max and the deposition at the
 # end and the wall time, and the seed's Fig. 4 (the profiles of the three runs).
 #   benchmarks/weir-scour/compare-lift.sh [ranks]      (from the project root; ranks: 2)
-# Environment: SCENE (prm/weir-scour-small.prm), BED (prm/weir-scour-small-bed.prm), OUT
+# Environment: JOBS (1: the runs one after the other; 3 runs them at once, e.g. with ranks 1
+# on a 2-core machine, where one rank each uses the cores better than two ranks for one), SCENE (prm/weir-scour-small.prm), BED (prm/weir-scour-small-bed.prm), OUT
 # (output/compare-lift), END (the scene's End time), WEIR_X (0.345 m: the small flume's).
 set -euo pipefail
 ranks=${1:-2}
@@ -31,10 +32,14 @@ for lift in none chepil zanke; do
     printf 'subsection Output\n  set Directory = %s/%s\n  set Overwrite = true\nend\n' "$out" "$lift"
   } > "$prm"
   echo "compare-lift: $lift ($ranks ranks)"
-  start=$(date +%s)
-  mpirun -np "$ranks" "$vofdem" "$prm" > "$out/$lift.log"
-  echo $(( $(date +%s) - start )) > "$out/$lift.seconds"
+  (
+    start=$(date +%s)
+    mpirun -np "$ranks" "$vofdem" "$prm" > "$out/$lift.log"
+    echo $(( $(date +%s) - start )) > "$out/$lift.seconds"
+  ) &
+  while [ "$(jobs -rp | wc -l)" -ge "${JOBS:-1}" ]; do wait -n; done
 done
+wait
 python3 - "$out" <<'PY'
 import csv, os, sys
 out = sys.argv[1]

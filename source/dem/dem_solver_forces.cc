@@ -64,6 +64,9 @@ namespace vofdem
         // (gamma is 0 with `held`, whose drag is in fluid_force).
         if (drag_coefficient != numbers::invalid_unsigned_int && props[drag_coefficient] > 0)
           f_[k] += props[drag_coefficient] * (slot(props, drag_velocity) - v_[k]);
+        // `Settle damping`: a drag towards rest, in the settle stage only
+        if (settle_damping > 0)
+          f_[k] -= (m_[k] * settle_damping) * v_[k];
         t_[k] = Vector3();
       }
     // the ghosts in a pair (no other ghost is read below): their state of this

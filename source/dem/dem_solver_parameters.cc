@@ -100,6 +100,13 @@ namespace vofdem
                       "spin of rattlers (grains caged by their neighbours without a contact, "
                       "which keep the spin of their last collision for ever in a DEM without "
                       "fluid: a large bed may never settle on the sum).");
+    prm.declare_entry("Settle damping",
+                      "0",
+                      Patterns::Double(0.),
+                      "Settle stage: a drag -m c v on every grain (c in 1/s; 0: none), which "
+                      "takes the ringing out of a deep bed of soft contacts (the grains' "
+                      "translational energy then falls as exp(-2 c t)); it also caps the "
+                      "pour's speed at g / c. Only with `Settle kinetic energy` > 0.");
     prm.declare_entry("Settle minimum time",
                       "0",
                       Patterns::Double(0.),
@@ -221,9 +228,14 @@ namespace vofdem
     sleep_time                = prm.get_double("Sleep time");
     settle_energy             = prm.get_double("Settle kinetic energy");
     settle_time               = prm.get_double("Settle minimum time");
-    settle_translational      = prm.get("Settle energy") == "translational";
-    bed_file                  = prm.get("Bed file");
-    fixed_grains              = prm.get_bool("Fixed grains");
+    settle_damping            = prm.get_double("Settle damping");
+    check_input(settle_damping == 0 || settle_energy > 0,
+                "`Settle damping` in `" + where +
+                  "` acts in the settle stage only: set `Settle kinetic energy` > 0 too, or "
+                  "`Settle damping = 0`.");
+    settle_translational = prm.get("Settle energy") == "translational";
+    bed_file             = prm.get("Bed file");
+    fixed_grains         = prm.get_bool("Fixed grains");
     extra_planes.clear();
     for (const auto &[point, normal] : get_planes(prm, "Planes", where))
       extra_planes.push_back({to3<3>(point), Vector3({normal[0], normal[1], normal[2]})});

@@ -307,6 +307,7 @@ namespace vofdem
     double      settle_energy        = 0; // J; 0: no settle stage
     double      settle_time          = 0;
     bool        settle_translational = false; // `Settle energy = translational`
+    double      settle_damping       = 0;     // `Settle damping` (1/s)
     std::string bed_file;
     bool        fixed_grains = false;
     /** `Planes`: a point and the unit normal towards the grains. */
