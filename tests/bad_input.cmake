@@ -13,6 +13,7 @@ vofdem_error_test(bad_input/insertion_outside_mesh PRM bad_input/insertion_outsi
 vofdem_error_test(bad_input/settle_damping_without_settle PRM bad_input/settle_damping_without_settle.prm MESSAGE "`Settle damping` in `subsection DEM`" "settle stage only")
 vofdem_error_test(bad_input/weir_pit_start_in_weir_block PRM bad_input/weir_pit_start_in_weir_block.prm MESSAGE "`Pit start` = 0.050000" "must be at least `Weir height` (0.095000)")
 vofdem_error_test(bad_input/weir_pit_beyond_outlet PRM bad_input/weir_pit_beyond_outlet.prm MESSAGE "`Pit start` + `Pit length` = 1.045000" "must end before the outlet (`Outlet length` = 1.000000)")
+vofdem_error_test(bad_input/weir_inlet_level_above_domain PRM bad_input/weir_inlet_level_above_domain.prm MESSAGE "The water at the inflow 'inlet' reaches the top of the domain" "subsection inlet / subsection Phase fraction")
 vofdem_error_test(bad_input/weir_grain_in_weir PRM bad_input/weir_grain_in_weir.prm MESSAGE "1 of the 2 insertion points" "outside the mesh")
 vofdem_error_test(bad_input/coupling_grain_enters_small_cell PRM bad_input/coupling_grain_enters_small_cell.prm MESSAGE "A grain at (" "is in a fluid cell of" "narrower than `Cell size factor` (3)")
 vofdem_error_test(bad_input/missing_mesh_file PRM bad_input/missing_mesh_file.prm MESSAGE "no-such-mesh.msh" "`File name`" )

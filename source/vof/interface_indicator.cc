@@ -52,21 +52,25 @@ namespace vofdem
                   "`Indicators = interface` in `subsection Adaptivity` refines around the "
                   "free surface, but the scene has no phase fraction: set `Enabled = true` "
                   "in `subsection VOF`, or choose another indicator.");
-      // The band, 2 Band + 1 cells of the finest level, must be narrower than the domain.
+      // The band, 2 Band + 1 cells of the finest level, must be narrower than the domain
+      // along its longest axis (a thin 3D slice is narrower than the band across the
+      // slice, where the band spans it anyway; only a band wider than the whole domain
+      // refines every cell).
       double coarse = std::numeric_limits<double>::max();
       for (const auto &cell : context.triangulation.cell_iterators_on_level(0))
         coarse =
           std::min(coarse, cell->minimum_vertex_distance()); // the coarse mesh is on every rank
       const auto box   = GridTools::compute_bounding_box(context.triangulation);
-      double     width = std::numeric_limits<double>::max();
+      double     width = 0;
       for (unsigned int d = 0; d < dim; ++d)
-        width = std::min(width, box.side_length(d));
+        width = std::max(width, box.side_length(d));
       const double finest = coarse / std::pow(2., max_level);
       check_input((2 * band + 1) * finest < width,
                   "`Band` in `subsection Adaptivity / subsection Interface indicator` is " +
                     std::to_string(band) + " cells on each side: at `Maximum level` " +
                     std::to_string(max_level) + " (cells of " + std::to_string(finest) +
-                    " m) the band is wider than the domain (" + std::to_string(width) +
+                    " m) the band is wider than the domain's longest side (" +
+                    std::to_string(width) +
                     " m), so every cell would be refined. Reduce `Band` or raise `Maximum "
                     "level`.");
     }
