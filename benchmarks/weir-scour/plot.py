@@ -124,7 +124,11 @@ def profiles(directory):
             out.setdefault(t, ([], []))
             out[t][0].append(float(row["x"]))
             out[t][1].append(float(row["height"]))
-    return {t: (np.array(x), np.array(h)) for t, (x, h) in out.items()}
+    # a column without grains reads the domain's bottom (a pit's floor under the fixed
+    # floor beside the pit): leave it out of the drawing
+    bottom = min(min(h) for _, h in out.values())
+    return {t: (np.array(x), np.where(np.abs(np.array(h) - bottom) < 1e-9, np.nan, h))
+            for t, (x, h) in out.items()}
 
 
 def nearest(times, t):
