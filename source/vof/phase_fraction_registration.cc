@@ -25,9 +25,11 @@ namespace vofdem
                   "` is given, but `subsection Coupling` computes alpha_f from the grains: "
                   "remove `subsection Void fraction` from `" +
                   where + "` (or disable the coupling).");
-    // An inflow whose water reaches the top of the domain (a level above the domain,
-    // `z < 0.4 ? 1 : 0` in a 0.342 m channel, say): no air can come in above it, so the
-    // free surface it was meant to hold is not there. The coarse mesh is on every rank.
+    // An inflow whose water reaches the top of the domain where the scene starts with air
+    // (a level above the domain, `z < 0.4 ? 1 : 0` in a 0.342 m channel, say): no air can
+    // come in above it, so the free surface it was meant to hold is not there. A scene
+    // full of water (no free surface at the inflow) may fill it. The coarse mesh is on
+    // every rank.
     {
       constexpr unsigned int up  = dim - 1;
       double                 top = -std::numeric_limits<double>::max();
@@ -50,8 +52,11 @@ namespace vofdem
                   {
                     const auto x = cell->face(f)->vertex(v);
                     lowest       = std::min(lowest, x[up]);
+                    // water coming in where the scene starts with air
                     if (std::abs(x[up] - top) < 1e-9 * std::max(1., std::abs(top)))
-                      water_at_top = water_at_top || alpha.value(x) >= 0.5;
+                      water_at_top =
+                        water_at_top || (alpha.value(x) >= 0.5 &&
+                                         (d.initial == nullptr || d.initial->value(x) < 0.5));
                   }
           water_at_top = water_at_top && top - lowest > 1e-9 * std::max(1., std::abs(top));
           const std::string &name = context.boundaries.names.at(id);
