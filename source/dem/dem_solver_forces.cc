@@ -202,26 +202,22 @@ namespace vofdem
     // from the patch on its other side (both give the same nearest point). The contacts
     // of a grain are consecutive.
     const auto edge_is_shadowed = [&](const std::size_t k, const Vector3 &nearest) {
-      const WallContact &c = wall_contacts[k];
-      for (std::size_t l = k; l-- > 0 && wall_contacts[l].grain == c.grain;)
+      const WallContact &c     = wall_contacts[k];
+      std::size_t        first = k;
+      while (first > 0 && wall_contacts[first - 1].grain == c.grain)
+        --first;
+      for (std::size_t l = first; l < wall_contacts.size() && wall_contacts[l].grain == c.grain;
+           ++l)
         if (const Wall &w = walls[wall_contacts[l].wall];
-            w.bounded && w.boundary == walls[c.wall].boundary)
+            l != k && w.bounded && w.boundary == walls[c.wall].boundary)
           {
             Vector3      n;
             bool         edge;
             const double dist = w.distance(x_[c.grain], n, edge);
+            // a face of the boundary, or the same edge seen from an earlier rectangle
             if (dist < r_[c.grain] &&
-                (!edge || (x_[c.grain] - dist * n - nearest).norm() < 1e-9 * r_[c.grain]))
-              return true;
-          }
-      for (std::size_t l = k + 1; l < wall_contacts.size() && wall_contacts[l].grain == c.grain;
-           ++l)
-        if (const Wall &w = walls[wall_contacts[l].wall];
-            w.bounded && w.boundary == walls[c.wall].boundary)
-          {
-            Vector3 n;
-            bool    edge;
-            if (w.distance(x_[c.grain], n, edge) < r_[c.grain] && !edge)
+                (!edge ||
+                 (l < k && (x_[c.grain] - dist * n - nearest).norm() < 1e-9 * r_[c.grain])))
               return true;
           }
       return false;
